@@ -1,0 +1,75 @@
+# ltl_locomotion — everything a newcomer needs is behind three targets:
+#   make run    set up on first use, then run the default closed-loop demo (headless) and report it
+#   make test   set up on first use, then run the test suite
+#   make setup  create .venv, install the pinned wheels, build msg_defs/, install this package
+# Each setup step leaves a stamp in .venv/.stamps only when it succeeded, so a second `make setup`
+# with nothing changed does no work, and an interrupted one resumes at the step that failed.
+
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := $(CURDIR)/.venv
+PY := $(VENV)/bin/python
+STAMPS := $(VENV)/.stamps
+LOGS := $(CURDIR)/build/logs
+STEP := $(CURDIR)/tools/setup_step.sh
+MSG_BUILD := $(CURDIR)/build/msg_defs
+MSG_SOURCES := $(wildcard msg_defs/msg/*.msg) msg_defs/CMakeLists.txt msg_defs/package.xml \
+               $(wildcard msg_defs/cmake/*.cmake)
+
+# The paper's eq. (16) with the intended parentheses (as printed, `G !obs` binds only to the
+# second disjunct); the same formula is config/tasks.yaml's phi1.
+PHI1 := ((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs
+RUN_BAG := runs/$(shell date -u +%Y%m%dT%H%M%SZ).mcap
+
+.PHONY: setup run test bench clean distclean
+
+setup: $(STAMPS)/package
+
+$(STAMPS)/venv:
+	@$(STEP) "create virtual environment .venv with $(PYTHON) -m venv" $(LOGS)/venv.log \
+		$(PYTHON) -m venv $(VENV)
+	@mkdir -p $(STAMPS) && touch $@
+
+$(STAMPS)/wheels: requirements/lock.txt $(STAMPS)/venv
+	@$(STEP) "install pinned Python wheels from requirements/lock.txt" $(LOGS)/wheels.log \
+		$(PY) -m pip install --disable-pip-version-check --no-input -r requirements/lock.txt
+	@touch $@
+
+$(STAMPS)/msgs: $(MSG_SOURCES) $(STAMPS)/wheels
+	@rm -rf $(MSG_BUILD) && mkdir -p $(MSG_BUILD)
+	@$(STEP) "configure msg_defs/ (ltl_locomotion_msgs) with CMake" $(LOGS)/msgs-configure.log \
+		env PATH="$(VENV)/bin:$$PATH" cmake -S msg_defs -B $(MSG_BUILD) \
+		-DCMAKE_INSTALL_PREFIX=$(VENV) -DCMAKE_PREFIX_PATH=$(VENV) \
+		-DPython3_EXECUTABLE=$(PY) -DBUILD_TESTING=OFF
+	@$(STEP) "build msg_defs/ (rosidl generators, 2 jobs)" $(LOGS)/msgs-build.log \
+		env PATH="$(VENV)/bin:$$PATH" cmake --build $(MSG_BUILD) -j 2
+	@$(STEP) "install msg_defs/ into .venv" $(LOGS)/msgs-install.log \
+		cmake --install $(MSG_BUILD)
+	@$(STEP) "import check: rclpy, pinocchio, proxsuite, pybullet, mcap, ltl_locomotion_msgs" \
+		$(LOGS)/import-check.log env -u LD_LIBRARY_PATH -u _ROS_WHEELS_BOOTSTRAP_COMPLETE $(PY) -c \
+		"import rclpy, pinocchio, proxsuite, pybullet, mcap; import ltl_locomotion_msgs.msg"
+	@touch $@
+
+$(STAMPS)/package: setup.py package.xml $(STAMPS)/msgs
+	@$(STEP) "install ltl_locomotion (editable) and its console scripts" $(LOGS)/package.log \
+		$(PY) -m pip install --disable-pip-version-check --no-input --no-deps --no-build-isolation -e .
+	@touch $@
+
+run: setup
+	@mkdir -p runs
+	$(VENV)/bin/ltl_launch --env env1 --task "$(PHI1)" --record $(RUN_BAG) --until-done \
+		&& $(VENV)/bin/ltl_report $(RUN_BAG) --out $(RUN_BAG:.mcap=)-report
+
+test: setup
+	$(PY) -m pytest
+
+bench: setup
+	$(PY) -m ltl_planner.automaton.bench
+	$(PY) -m ltl_planner.bench
+	$(PY) -m qp_controller.bench_tick
+
+clean:
+	rm -rf build runs
+
+distclean: clean
+	rm -rf $(VENV)
