@@ -1,0 +1,32 @@
+"""LTL task -> minimal deterministic finite automaton with level sets (paper Sec. II-C, V).
+
+    from ltl_planner.automaton import translate
+    dfa = translate("F red & F G yellow & G !green")   # eq. 5
+    q = dfa.step_mask(dfa.initial, mask)               # mask: bit i = dfa.propositions[i]
+
+See docs/automaton.md for the syntax, the finite-trace semantics and the limits.
+"""
+
+from ltl_planner.automaton.dfa import Dfa
+from ltl_planner.automaton.exceptions import (
+    AutomatonError,
+    AutomatonUsageError,
+    LtlSyntaxError,
+    TranslationLimitError,
+    UnsatisfiableFormulaError,
+)
+from ltl_planner.automaton.parser import MAX_FORMULA_LENGTH
+from ltl_planner.automaton.translate import MAX_EXPLORED_STATES, MAX_PROPOSITIONS, translate
+
+__all__ = [
+    "AutomatonError",
+    "AutomatonUsageError",
+    "Dfa",
+    "LtlSyntaxError",
+    "MAX_EXPLORED_STATES",
+    "MAX_FORMULA_LENGTH",
+    "MAX_PROPOSITIONS",
+    "TranslationLimitError",
+    "UnsatisfiableFormulaError",
+    "translate",
+]

@@ -1,0 +1,195 @@
+"""Iterative operator-precedence parser for Spot's LTL syntax.
+
+Precedence, lowest first, as in Spot's ``parsetl.yy``:
+
+====================  =============  ==============
+operators             associativity  example
+====================  =============  ==============
+``->  <->``           right          ``a -> b -> c = a -> (b -> c)``
+``|``                 left
+``xor``               left
+``&``                 left           ``a | b & c = a | (b & c)``
+``U  R  W  M``        right          ``a U b U c = a U (b U c)``
+``! X X[!] F G``      prefix         ``F a U b = (F a) U b``
+====================  =============  ==============
+
+The parser keeps explicit operand/operator stacks instead of recursing, so
+10,000 nested parentheses parse fine; the only limits are
+:data:`MAX_FORMULA_LENGTH` characters (checked first, so a megabyte of input is
+rejected in constant time).
+"""
+
+from ltl_planner.automaton.exceptions import LtlSyntaxError
+from ltl_planner.automaton.formula import FormulaBuilder, Node
+from ltl_planner.automaton.lexer import (
+    T_AP,
+    T_BINARY,
+    T_END,
+    T_FALSE,
+    T_LPAREN,
+    T_RPAREN,
+    T_TRUE,
+    T_UNARY,
+    tokenize,
+)
+
+MAX_FORMULA_LENGTH = 100_000
+"""Longest accepted formula, in characters (robot tasks are a few dozen)."""
+
+# Binary operator -> (precedence, right associative).
+_BINARY = {
+    "->": (1, True),
+    "<->": (1, True),
+    "|": (2, False),
+    "xor": (3, False),
+    "&": (4, False),
+    "U": (5, True),
+    "R": (5, True),
+    "W": (5, True),
+    "M": (5, True),
+}
+
+_OPEN = "("  # operator-stack marker of an open parenthesis
+
+
+def _apply_binary(builder: FormulaBuilder, op: str, a: Node, b: Node) -> Node:
+    if op == "&":
+        return builder.and_(a, b)
+    if op == "|":
+        return builder.or_(a, b)
+    if op == "xor":
+        return builder.xor(a, b)
+    if op == "->":
+        return builder.implies(a, b)
+    if op == "<->":
+        return builder.equiv(a, b)
+    if op == "U":
+        return builder.until(a, b)
+    if op == "R":
+        return builder.release(a, b)
+    if op == "W":
+        return builder.weak_until(a, b)
+    return builder.strong_release(a, b)  # "M"
+
+
+def _apply_unary(builder: FormulaBuilder, op: str, a: Node) -> Node:
+    if op == "!":
+        return builder.not_(a)
+    if op == "X":
+        return builder.next_weak(a)
+    if op == "X[!]":
+        return builder.next_strong(a)
+    if op == "F":
+        return builder.eventually(a)
+    return builder.always(a)  # "G"
+
+
+def _describe(token) -> str:
+    if token.kind == T_END:
+        return "end of formula"
+    if token.kind == T_AP:
+        return f"proposition '{token.text}'"
+    return f"'{token.text}'"
+
+
+def parse(formula: str, builder: FormulaBuilder) -> Node:
+    """Parse ``formula`` (Spot syntax) into a node of ``builder``.
+
+    Raises:
+        LtlSyntaxError: with the 1-based column of the offending character.
+    """
+    if not isinstance(formula, str):
+        raise LtlSyntaxError(
+            f"formula must be a str, got {type(formula).__name__}", repr(formula), 1
+        )
+    if len(formula) > MAX_FORMULA_LENGTH:
+        raise LtlSyntaxError(
+            f"formula is {len(formula)} characters long, above the limit of "
+            f"{MAX_FORMULA_LENGTH}",
+            formula,
+            MAX_FORMULA_LENGTH + 1,
+            "robot tasks are short; split the task or simplify the formula",
+        )
+    tokens = tokenize(formula)
+    values: list = []
+    # Entries: (_OPEN, column) | ("u" or "b", op, column, text as written).
+    ops: list = []
+    expect_operand = True
+
+    def reduce_unaries() -> None:
+        while ops and ops[-1][0] == "u":
+            op = ops.pop()[1]
+            values.append(_apply_unary(builder, op, values.pop()))
+
+    def reduce_binary() -> None:
+        op = ops.pop()[1]
+        b = values.pop()
+        a = values.pop()
+        values.append(_apply_binary(builder, op, a, b))
+
+    for token in tokens:
+        kind = token.kind
+        if expect_operand:
+            if kind == T_UNARY:
+                ops.append(("u", token.value, token.column, token.text))
+            elif kind == T_LPAREN:
+                ops.append((_OPEN, token.column))
+            elif kind in (T_AP, T_TRUE, T_FALSE):
+                if kind == T_AP:
+                    values.append(builder.ap(token.value))
+                elif kind == T_TRUE:
+                    values.append(builder.true)
+                else:
+                    values.append(builder.false)
+                reduce_unaries()
+                expect_operand = False
+            elif kind == T_END and not values and not ops:
+                raise LtlSyntaxError("empty formula", formula, token.column)
+            else:
+                after = ""
+                if ops and ops[-1][0] != _OPEN:
+                    after = f" after '{ops[-1][3]}' at column {ops[-1][2]}"
+                elif ops:
+                    after = f" after '(' at column {ops[-1][1]}"
+                raise LtlSyntaxError(
+                    f"expected a proposition, constant, unary operator or '('{after}, "
+                    f"found {_describe(token)}",
+                    formula,
+                    token.column,
+                )
+        else:
+            if kind == T_BINARY:
+                prec, right = _BINARY[token.value]
+                while ops and ops[-1][0] == "b":
+                    top_prec = _BINARY[ops[-1][1]][0]
+                    if top_prec > prec or (top_prec == prec and not right):
+                        reduce_binary()
+                    else:
+                        break
+                ops.append(("b", token.value, token.column, token.text))
+                expect_operand = True
+            elif kind == T_RPAREN:
+                while ops and ops[-1][0] == "b":
+                    reduce_binary()
+                if not ops:
+                    raise LtlSyntaxError("unmatched ')'", formula, token.column)
+                ops.pop()  # the matching "("
+                reduce_unaries()
+            elif kind == T_END:
+                while ops and ops[-1][0] == "b":
+                    reduce_binary()
+                if ops:
+                    raise LtlSyntaxError(
+                        "expected ')'",
+                        formula,
+                        token.column,
+                        f"the '(' at column {ops[-1][1]} is not closed",
+                    )
+            else:
+                raise LtlSyntaxError(
+                    f"expected a binary operator or ')', found {_describe(token)}",
+                    formula,
+                    token.column,
+                    "operands must be joined by an operator such as '&', '|', 'U' or '->'",
+                )
+    return values[0]

@@ -1,0 +1,86 @@
+"""LTLf formula -> minimal complete DFA (the automaton A_phi of paper Sec. II-C)."""
+
+from ltl_planner.automaton.dfa import Dfa
+from ltl_planner.automaton.exceptions import TranslationLimitError
+from ltl_planner.automaton.formula import AP, FormulaBuilder
+from ltl_planner.automaton.minimize import minimize
+from ltl_planner.automaton.normal_form import to_nnf
+from ltl_planner.automaton.parser import parse
+from ltl_planner.automaton.progression import Progression
+
+MAX_PROPOSITIONS = 12
+"""Most atomic propositions in one formula (the table has 2^|AP| columns)."""
+
+MAX_EXPLORED_STATES = 20_000
+"""Most automaton states explored before minimisation."""
+
+
+def translate(formula: str) -> Dfa:
+    """Translate an LTL formula (Spot syntax, finite-trace semantics) into its minimal DFA.
+
+    This plays the role of Spot in paper Sec. II-C (Fig. 2 shows the result for
+    eq. 5).  The trace is read from its first letter l(c(0)); the empty trace is
+    not a model, so the initial state is never accepting.
+
+    Raises:
+        LtlSyntaxError: the text is not a valid formula (carries ``column``).
+        TranslationLimitError: more than MAX_PROPOSITIONS propositions, or the
+            automaton exceeds MAX_EXPLORED_STATES states.
+
+    An unsatisfiable formula is not an error here: the result has
+    ``is_unsatisfiable`` set (call ``require_satisfiable()`` to raise instead).
+    """
+    builder = FormulaBuilder()
+    root = parse(formula, builder)
+    # Every proposition written in the formula gets a bit, even one that
+    # simplification removed (as in "a | true"), so masks match the text.
+    propositions = tuple(sorted({n.name for n in builder.nodes if n.kind == AP}))
+    if len(propositions) > MAX_PROPOSITIONS:
+        raise TranslationLimitError(
+            formula,
+            "atomic propositions",
+            len(propositions),
+            MAX_PROPOSITIONS,
+            "merge propositions (e.g. one 'obs' for all obstacles) or split the task",
+        )
+    nnf = to_nnf(root, builder)
+    prog = Progression(nnf, propositions, formula)
+    num_letters = 1 << len(propositions)
+    letters = range(num_letters)
+    states = [prog.initial]
+    index = {prog.initial: 0}
+    rows = []
+    accepting = []
+    sid = 0
+    while sid < len(states):
+        state = states[sid]
+        sid += 1
+        accepting.append(prog.accepting(state))
+        support = prog.support(state)
+        successor_of_sub = {}
+        sub = support
+        while True:
+            nxt = prog.successor(state, sub)
+            t = index.get(nxt)
+            if t is None:
+                t = len(states)
+                if t >= MAX_EXPLORED_STATES:
+                    raise TranslationLimitError(
+                        formula,
+                        "automaton states",
+                        t + 1,
+                        MAX_EXPLORED_STATES,
+                        "simplify the task or split it into several goals",
+                    )
+                index[nxt] = t
+                states.append(nxt)
+            successor_of_sub[sub] = t
+            if sub == 0:
+                break
+            sub = (sub - 1) & support
+        if support == 0:
+            rows.append([successor_of_sub[0]] * num_letters)
+        else:
+            rows.append([successor_of_sub[letter & support] for letter in letters])
+    table, final, initial = minimize(rows, accepting, 0)
+    return Dfa(formula, propositions, table, final, initial)
