@@ -1,0 +1,1 @@
+"""Keyframe motion primitives of paper Sec. IV (eqs. 7-14)."""
