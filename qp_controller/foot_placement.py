@@ -1,0 +1,66 @@
+"""Step-to-step foot placement from the divergent component of motion (DCM), sagittal and lateral.
+
+With the linear inverted pendulum of height z0, ω = sqrt(g / z0), the DCM ξ = c + ċ/ω obeys
+ξ̇ = ω (ξ - p) on stance foot p. The nominal plan has, at the start of each step k, a DCM ξ*_k
+found by the backward recursion ξ*_k = p_k + (ξ*_{k+1} - p_k) e^{-ω T_k} from a final capture
+(ξ* = last foot). The placement law is the H-LIP / DCM step-to-step law u = u* + K (x - x*) with
+K = 1 on the DCM error (deadbeat in the LIP):
+
+    p_{k+1} = p*_{k+1} + (ξ_pred(t_{k+1}) - ξ*_{k+1}),  ξ_pred = p_k + (ξ - p_k) e^{ω (t_{k+1} - t)}.
+
+The result is then clamped to the kinematically reachable box in the stance heading frame.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+GRAVITY_M_S2 = 9.81
+
+
+@dataclass(frozen=True)
+class PlacementLimits:
+    """Reach box of the swing foot relative to the stance foot, stance heading frame [m].
+    min_lateral_m keeps the feet apart (no crossing), max_* keep the leg within its length."""
+
+    min_forward_m: float = -0.45
+    max_forward_m: float = 0.6
+    min_lateral_m: float = 0.12
+    max_lateral_m: float = 0.45
+
+
+def omega(com_height_m: float) -> float:
+    """LIP natural frequency sqrt(g / z0) [1/s]."""
+    return float(np.sqrt(GRAVITY_M_S2 / com_height_m))
+
+
+def nominal_step_dcms(footsteps_xy: np.ndarray, durations_s: np.ndarray, com_height_m: float) -> np.ndarray:
+    """ξ*_k at the start of each stance k (rows align with footsteps_xy); the last is a capture."""
+    w = omega(com_height_m)
+    dcm = np.zeros_like(footsteps_xy)
+    dcm[-1] = footsteps_xy[-1]
+    for k in range(len(footsteps_xy) - 2, -1, -1):
+        dcm[k] = footsteps_xy[k] + (dcm[k + 1] - footsteps_xy[k]) * np.exp(-w * durations_s[k])
+    return dcm
+
+
+def place_next_foot(
+    stance_xy: np.ndarray,
+    stance_heading_rad: float,
+    swing_is_left: bool,
+    dcm_xy: np.ndarray,
+    remaining_s: float,
+    nominal_next_xy: np.ndarray,
+    nominal_next_dcm_xy: np.ndarray,
+    com_height_m: float,
+    limits: PlacementLimits = PlacementLimits(),
+) -> np.ndarray:
+    """Target xy of the swing foot in world [m] by the DCM step-to-step law (module docstring)."""
+    predicted = stance_xy + (dcm_xy - stance_xy) * np.exp(omega(com_height_m) * max(remaining_s, 0.0))
+    target = nominal_next_xy + (predicted - nominal_next_dcm_xy)
+    c, s = np.cos(stance_heading_rad), np.sin(stance_heading_rad)
+    local = np.array([[c, s], [-s, c]]) @ (target - stance_xy)
+    local[0] = np.clip(local[0], limits.min_forward_m, limits.max_forward_m)
+    side = 1.0 if swing_is_left else -1.0
+    local[1] = side * np.clip(side * local[1], limits.min_lateral_m, limits.max_lateral_m)
+    return stance_xy + np.array([[c, -s], [s, c]]) @ local

@@ -1,0 +1,380 @@
+"""WalkingController: the gait state machine around build_qp / solve_qp (paper Sec. VI, VII-B).
+
+Lifecycle: ``reset(plan, observation)`` enters the stop state, held for ``stop_ticks`` ticks
+while the safe command is sent; then the initial double support, alternating single supports,
+and "done" in a final double support once the last step has touched down. ``compute`` returns
+joint torques by name and a ControllerDiagnostics every tick; ``stop()`` re-enters the stop state.
+
+CoM reference: replanned every tick from the measured state. The horizontal CoM acceleration
+asked of the QP is the LIP acceleration (g + z̈_des) / (c_z - r_z) (c - r) about the contact
+point r (the stance foot, or in double support a point on the segment between the feet chosen
+by DCM feedback); the height follows the plan's CoM height above the stance foot with PD
+feedback. Balance comes from the foot placement law in qp_controller.foot_placement.
+
+Safe command (sent in the stop state and whenever the QP has no usable solution): joint PD to
+the posture held when the safe command began (Kp = 150 N m/rad, Kd = 8 N m s/rad), clipped to
+the torque limits; zero torque when the measured state is not finite. Never NaN.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from qp_controller import diagnostics as diag
+from qp_controller.build import build_qp
+from qp_controller.diagnostics import ControllerDiagnostics
+from qp_controller.exceptions import StateError
+from qp_controller.foot_placement import GRAVITY_M_S2, PlacementLimits, nominal_step_dcms, omega, place_next_foot
+from qp_controller.model_terms import ModelTerms, compute_model_terms, state_from_observation
+from qp_controller.plan import FEET, WalkingPlan
+from qp_controller.references import QpWeights, TaskReferences
+from qp_controller.robot_model import RobotModel
+from qp_controller.solve import ProxQpSolver, SolverSettings, solve_qp
+from qp_controller.swing_trajectory import swing_sample
+from sim_bridge.observation import Observation
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Gains [1/s^2, 1/s], timing and limits of the walking controller."""
+
+    weights: QpWeights = field(default_factory=QpWeights)
+    solver: SolverSettings = field(default_factory=SolverSettings)
+    placement: PlacementLimits = field(default_factory=PlacementLimits)
+    stop_ticks: int = 10
+    friction_coefficient: float = 0.8
+    com_height_kp: float = 100.0
+    com_height_kd: float = 20.0
+    dcm_gain: float = 3.0
+    swing_kp: float = 600.0
+    swing_kd: float = 50.0
+    swing_clearance_m: float = 0.08
+    swing_target_freeze_phase: float = 0.8
+    touchdown_min_phase: float = 0.6
+    touchdown_max_delay_s: float = 0.08
+    touchdown_sink_m: float = 0.005
+    base_kp: float = 150.0
+    base_kd: float = 25.0
+    posture_kp: float = 50.0
+    posture_kd: float = 10.0
+    knee_posture_rad: float = 0.6
+    safe_kp: float = 150.0
+    safe_kd: float = 8.0
+    time_step_s: float = 1e-3
+
+
+def _yaw_matrix(yaw: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _closest_on_segment(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    d = b - a
+    t = float(np.clip(np.dot(point - a, d) / max(np.dot(d, d), 1e-12), 0.0, 1.0))
+    return a + t * d
+
+
+class WalkingController:
+    """Tracks a WalkingPlan with the QP of eq. (15); see the module docstring."""
+
+    def __init__(self, robot: RobotModel, config: ControllerConfig = ControllerConfig()) -> None:
+        self.robot = robot
+        self.config = config
+        self._data = robot.model.createData()
+        self._solver = ProxQpSolver(config.solver)
+        self._plan: WalkingPlan | None = None
+        self._phase = diag.PHASE_STOP
+        self._stop_remaining = config.stop_ticks
+        self._safe_count = 0
+        self._safe_posture: np.ndarray | None = None
+        self._previous_torques = np.zeros(robot.n_actuated)
+
+    # ------------------------------------------------------------------ public API
+    @property
+    def phase(self) -> str:
+        """Current gait phase (one of the PHASE_* names in qp_controller.diagnostics)."""
+        return self._phase
+
+    @property
+    def steps_completed(self) -> int:
+        """Touchdowns completed since reset."""
+        return self._steps_completed
+
+    @property
+    def touchdown_positions_in_world(self) -> list[np.ndarray]:
+        """Actual foot positions at each completed touchdown [m]."""
+        return list(self._touchdowns)
+
+    def reset(self, plan: WalkingPlan, observation: Observation) -> None:
+        """Load ``plan`` and enter the stop state; plan time 0 is the end of the stop state."""
+        self._plan = plan
+        self._phase = diag.PHASE_STOP
+        self._stop_remaining = self.config.stop_ticks
+        self._safe_count = 0
+        self._safe_posture = None
+        self._solver.reset()
+        self._previous_torques = np.zeros(self.robot.n_actuated)
+        self._steps_completed = 0
+        self._touchdowns: list[np.ndarray] = []
+        self._placement_errors: list[float] = []
+        self._step_index = 2
+        self._plan_start_s = observation.time_s + self.config.stop_ticks * self.config.time_step_s
+        self._step_start_s = 0.0
+        steps = plan.footsteps
+        self._w = omega(plan.com_height_m)
+        xy = np.array([s.position_in_world[:2] for s in steps])
+        durations = np.array(
+            [steps[k + 1].touchdown_time_s - steps[k].touchdown_time_s for k in range(len(steps) - 1)] + [1.0]
+        )
+        durations[0] = durations[1]
+        if not plan.final_capture_step:
+            # No capture at the end: extrapolate one more nominal step so the last DCM is not a stop.
+            xy = np.vstack([xy, 2 * xy[-1] - xy[-3]])
+            durations = np.append(durations, durations[-2])
+        self._nominal_dcm = nominal_step_dcms(xy, durations, plan.com_height_m)
+        self._stance_foot = steps[1].foot
+        self._stance_position = np.array(steps[1].position_in_world, dtype=float)
+        self._other_position = np.array(steps[0].position_in_world, dtype=float)
+        self._swing_start = self._other_position.copy()
+        self._swing_target = self._other_position.copy()
+        self._com_height_start = float(observation.com_position_in_world[2] - self._stance_position[2])
+
+    def stop(self) -> None:
+        """Enter the stop state (safe command) from any state; leave it only through reset()."""
+        self._phase = diag.PHASE_STOP
+        self._stop_remaining = -1
+
+    def safe_command(self, observation: Observation) -> dict[str, float]:
+        """The documented safe command (module docstring) for ``observation``; never NaN."""
+        names = self.robot.joint_names
+        q = np.array([observation.joint_positions_rad.get(n, np.nan) for n in names])
+        qd = np.array([observation.joint_velocities_rad_s.get(n, np.nan) for n in names])
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            return {name: 0.0 for name in names}
+        if self._safe_posture is None:
+            self._safe_posture = q.copy()
+        tau = self.config.safe_kp * (self._safe_posture - q) - self.config.safe_kd * qd
+        tau = np.clip(tau, -self.robot.effort_limit_nm, self.robot.effort_limit_nm)
+        return {name: float(value) for name, value in zip(names, tau)}
+
+    def mark_fallen(self) -> None:
+        """Record that the simulator judged the robot fallen; the safe command is sent from now on."""
+        self._phase = diag.PHASE_FALLEN
+
+    def compute(self, observation: Observation) -> tuple[dict[str, float], ControllerDiagnostics]:
+        """One 1 ms tick: model update, QP build (eq. 15), ProxSuite solve, torques by joint name."""
+        start = time.perf_counter()
+        if self._plan is None:
+            raise StateError("plan", None)
+        if self._phase in (diag.PHASE_STOP, diag.PHASE_FALLEN):
+            if self._phase == diag.PHASE_STOP and self._stop_remaining > 0:
+                self._stop_remaining -= 1
+            if self._phase == diag.PHASE_STOP and self._stop_remaining == 0:
+                self._phase = diag.PHASE_DOUBLE_SUPPORT
+            else:
+                return self._safe(observation, start, "not_run")
+        try:
+            state = state_from_observation(self.robot, observation)
+        except StateError:
+            return self._safe(observation, start, "not_finite")
+        terms = compute_model_terms(self.robot, self._data, state)
+        references, errors = self._references(observation, terms)
+        problem = build_qp(self.robot, terms, references, self.config.weights)
+        solution = solve_qp(problem, self._solver)
+        if not solution.found:
+            return self._safe(observation, start, solution.status, solution.solve_time_s, solution.iterations, errors)
+        self._safe_posture = None
+        tau = solution.x[problem.layout.torques]
+        self._previous_torques = tau.copy()
+        torques = {name: float(value) for name, value in zip(self.robot.joint_names, tau)}
+        return torques, self._diagnostics(
+            observation, start, solution.status, solution.solve_time_s, solution.iterations, False, errors
+        )
+
+    # ------------------------------------------------------------------ internals
+    def _safe(self, observation, start, status, solve_time=0.0, iterations=0, errors=None):
+        torques = self.safe_command(observation)
+        if self._phase not in (diag.PHASE_STOP,):
+            self._safe_count += 1
+        self._previous_torques = np.array([torques[n] for n in self.robot.joint_names])
+        return torques, self._diagnostics(observation, start, status, solve_time, iterations, True, errors)
+
+    def _diagnostics(self, observation, start, status, solve_time, iterations, safe, errors):
+        com_error, vel_error, swing_error = errors if errors is not None else (np.zeros(3), np.zeros(3), 0.0)
+        return ControllerDiagnostics(
+            time_s=observation.time_s,
+            qp_solve_time_s=solve_time,
+            tick_compute_time_s=time.perf_counter() - start,
+            qp_iterations=iterations,
+            solver_status=status,
+            safe_command_active=safe,
+            safe_command_count=self._safe_count,
+            com_position_error=com_error,
+            com_velocity_error=vel_error,
+            swing_foot_error_m=swing_error,
+            foot_placement_error_m=self._placement_errors[-1] if self._placement_errors else 0.0,
+            step_index=self._step_index,
+            steps_completed=self._steps_completed,
+            phase=self._phase,
+        )
+
+    def _plan_time(self, observation: Observation) -> float:
+        return observation.time_s - self._plan_start_s
+
+    def _references(self, observation: Observation, terms: ModelTerms):
+        plan = self._plan
+        cfg = self.config
+        t = self._plan_time(observation)
+        steps = plan.footsteps
+        com = terms.com_in_world
+        com_velocity = terms.com_velocity_in_world
+        dcm = com[:2] + com_velocity[:2] / self._w
+        swing_foot = None
+        swing_accel = np.zeros(3)
+        swing_error = 0.0
+        # ---- phase transitions
+        if self._phase == diag.PHASE_DOUBLE_SUPPORT and self._step_index == 2 and t >= steps[1].touchdown_time_s:
+            self._begin_single_support(t)
+        if self._phase in (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT):
+            swing_foot = self._swing_foot()
+            duration = self._step_duration()
+            elapsed = t - self._step_start_s
+            phase = elapsed / duration
+            contact = observation.foot_contacts[swing_foot].in_contact
+            if (contact and phase >= cfg.touchdown_min_phase) or elapsed >= duration + cfg.touchdown_max_delay_s:
+                self._touchdown(terms, swing_foot, t)
+                swing_foot = None if self._phase not in (
+                    diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT) else self._swing_foot()
+        stance = {foot: True for foot in FEET}
+        foot_accel = {foot: np.zeros(3) for foot in FEET}
+        # ---- CoM height reference
+        stance_z = self._stance_position[2]
+        if self._phase in (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT):
+            blend = float(np.clip((t - self._step_start_s) / self._step_duration(), 0.0, 1.0))
+        else:
+            blend = float(np.clip((t - self._step_start_s) / 0.4, 0.0, 1.0))
+        blend = blend * blend * (3.0 - 2.0 * blend)
+        height = self._com_height_start + (plan.com_height_m - self._com_height_start) * blend
+        z_ref = stance_z + height
+        z_acc = cfg.com_height_kp * (z_ref - com[2]) - cfg.com_height_kd * com_velocity[2]
+        # ---- contact point r of the LIP
+        if swing_foot is not None:
+            stance[swing_foot] = False
+            r = self._stance_position
+            swing_accel, swing_error = self._swing_reference(terms, swing_foot, t, dcm)
+            foot_accel[swing_foot] = swing_accel
+        else:
+            a, b = self._stance_position[:2], self._other_position[:2]
+            if self._phase == diag.PHASE_DOUBLE_SUPPORT:
+                target = self._nominal_dcm[1] if self._step_index == 2 else _closest_on_segment(dcm, a, b)
+            else:
+                target = _closest_on_segment(dcm, a, b)
+            desired = dcm + cfg.dcm_gain * (dcm - target) / self._w
+            r_xy = _closest_on_segment(desired, a, b)
+            r = np.array([r_xy[0], r_xy[1], 0.5 * (self._stance_position[2] + self._other_position[2])])
+        gain = (GRAVITY_M_S2 + z_acc) / max(com[2] - r[2], 0.2)
+        com_acc = np.array([gain * (com[0] - r[0]), gain * (com[1] - r[1]), z_acc])
+        # ---- base attitude and posture
+        heading = self._heading(t)
+        R_des = _yaw_matrix(heading)
+        R = terms.world_R_base
+        error_world = R @ pin.log3(R.T @ R_des)
+        omega_world = R @ terms.base_angular_velocity_in_base
+        alpha_world = cfg.base_kp * error_world - cfg.base_kd * omega_world
+        base_yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+        q_nominal = np.zeros(self.robot.n_actuated)
+        for i, name in enumerate(self.robot.joint_names):
+            if name.endswith("knee"):
+                q_nominal[i] = cfg.knee_posture_rad
+            elif name.endswith("hip_yaw"):
+                q_nominal[i] = float(np.angle(np.exp(1j * (heading - base_yaw))))
+            else:
+                q_nominal[i] = terms.joint_positions_rad[i]
+        posture = cfg.posture_kp * (q_nominal - terms.joint_positions_rad) - cfg.posture_kd * terms.joint_velocities_rad_s
+        references = TaskReferences(
+            com_acceleration_in_world=com_acc,
+            foot_acceleration_in_world=foot_accel,
+            foot_in_stance=stance,
+            base_angular_acceleration_in_base=R.T @ alpha_world,
+            joint_acceleration_rad_s2=posture,
+            previous_torques_nm=self._previous_torques,
+            friction_coefficient=cfg.friction_coefficient,
+        )
+        planned_position, planned_velocity = plan.com_reference_at(t)
+        return references, (planned_position - com, planned_velocity - com_velocity, swing_error)
+
+    def _swing_foot(self) -> str:
+        return FEET[1] if self._stance_foot == FEET[0] else FEET[0]
+
+    def _step_duration(self) -> float:
+        steps = self._plan.footsteps
+        k = self._step_index
+        return steps[k].touchdown_time_s - steps[k - 1].touchdown_time_s
+
+    def _heading(self, t: float) -> float:
+        steps = self._plan.footsteps
+        k = min(self._step_index, len(steps) - 1)
+        if self._phase in (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT):
+            blend = float(np.clip((t - self._step_start_s) / self._step_duration(), 0.0, 1.0))
+            return steps[k - 1].heading_rad + blend * (steps[k].heading_rad - steps[k - 1].heading_rad)
+        return steps[min(k, len(steps) - 1) - 1].heading_rad if self._phase == diag.PHASE_DOUBLE_SUPPORT else steps[-1].heading_rad
+
+    def _begin_single_support(self, t: float) -> None:
+        self._phase = diag.PHASE_SINGLE_SUPPORT_LEFT if self._stance_foot == FEET[0] else diag.PHASE_SINGLE_SUPPORT_RIGHT
+        self._step_start_s = t
+        self._swing_start = self._other_position.copy()
+        self._swing_target = np.array(self._plan.footsteps[self._step_index].position_in_world, dtype=float)
+
+    def _swing_reference(self, terms: ModelTerms, swing_foot: str, t: float, dcm: np.ndarray):
+        cfg = self.config
+        steps = self._plan.footsteps
+        k = self._step_index
+        duration = self._step_duration()
+        elapsed = t - self._step_start_s
+        if elapsed / duration < cfg.swing_target_freeze_phase:
+            nominal = np.array(steps[k].position_in_world, dtype=float)
+            xy = place_next_foot(
+                stance_xy=self._stance_position[:2],
+                stance_heading_rad=steps[k - 1].heading_rad,
+                swing_is_left=swing_foot == FEET[0],
+                dcm_xy=dcm,
+                remaining_s=duration - elapsed,
+                nominal_next_xy=nominal[:2],
+                nominal_next_dcm_xy=self._nominal_dcm[k],
+                com_height_m=self._plan.com_height_m,
+                limits=cfg.placement,
+            )
+            self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
+        sample = swing_sample(self._swing_start, self._swing_target, elapsed, duration, cfg.swing_clearance_m)
+        velocity_ref = sample.velocity_in_world
+        if elapsed >= duration:
+            velocity_ref = np.array([0.0, 0.0, -0.2])  # keep descending until contact
+        position = terms.foot_positions_in_world[swing_foot]
+        velocity = terms.foot_velocities_in_world[swing_foot]
+        accel = sample.acceleration_in_world + cfg.swing_kp * (sample.position_in_world - position) + cfg.swing_kd * (
+            velocity_ref - velocity
+        )
+        if elapsed >= duration:
+            accel = cfg.swing_kd * (velocity_ref - velocity)
+        return accel, float(np.linalg.norm(sample.position_in_world - position))
+
+    def _touchdown(self, terms: ModelTerms, swing_foot: str, t: float) -> None:
+        steps = self._plan.footsteps
+        k = self._step_index
+        landed = terms.foot_positions_in_world[swing_foot].copy()
+        self._touchdowns.append(landed)
+        self._placement_errors.append(float(np.linalg.norm(landed - steps[k].position_in_world)))
+        self._steps_completed += 1
+        self._com_height_start = float(terms.com_in_world[2] - landed[2])
+        self._other_position = self._stance_position
+        self._stance_position = landed
+        self._stance_foot = swing_foot
+        self._step_start_s = t
+        if k + 1 >= len(steps):
+            self._phase = diag.PHASE_DONE
+            self._step_index = k + 1
+            return
+        self._step_index = k + 1
+        self._begin_single_support(t)

@@ -1,0 +1,231 @@
+"""PyBullet implementation of SimBackend: 1 ms fixed step, pure torque control, ground truth out.
+
+Pitfalls handled here (issue 5): the URDF inertias are used as written
+(URDF_USE_INERTIA_FROM_FILE); the base inertial origin is zero in the URDF so PyBullet's base pose
+is the base frame; joints are mapped by name because PyBullet also numbers fixed joints; the default
+velocity motors are disabled (VELOCITY_CONTROL, force 0) and TORQUE_CONTROL is re-sent every step;
+link damping is zero; the step is set once with setTimeStep and advanced explicitly.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pybullet
+from pybullet_utils import bullet_client
+
+from sim_bridge.backend import InitialState, SimBackend
+from sim_bridge.contact_parameters import ContactParameters
+from sim_bridge.exceptions import BackendClosedError, RobotModelError
+from sim_bridge.observation import BaseState, FootContact, Observation
+from sim_bridge.terrain import TerrainDescription
+
+#: The URDF shared by PyBullet and Pinocchio.
+DEFAULT_URDF_PATH = Path(__file__).resolve().parent.parent / "config" / "robot" / "biped.urdf"
+FOOT_LINK_NAMES = ("left_foot", "right_foot")
+GRAVITY_M_S2 = 9.81
+
+
+def _quat_to_matrix(quat_xyzw: tuple[float, ...]) -> np.ndarray:
+    x, y, z, w = quat_xyzw
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+class PyBulletBackend(SimBackend):
+    """Real PyBullet simulation. DIRECT (headless) by default; ``gui=True`` opens a viewer."""
+
+    def __init__(
+        self,
+        terrain: TerrainDescription = TerrainDescription(),
+        urdf_path: Path = DEFAULT_URDF_PATH,
+        contact: ContactParameters = ContactParameters(),
+        gui: bool = False,
+        time_step_s: float = 1e-3,
+    ) -> None:
+        self.time_step_s = time_step_s
+        self._contact = contact
+        self._client = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        self._gui = gui
+        client = self._client
+        client.setGravity(0.0, 0.0, -GRAVITY_M_S2)
+        client.setTimeStep(time_step_s)
+        client.setPhysicsEngineParameter(
+            numSolverIterations=contact.solver_iterations, erp=contact.erp, contactERP=contact.contact_erp
+        )
+        self._terrain_ids = self._build_terrain(terrain)
+        self._robot = client.loadURDF(
+            str(urdf_path), [0.0, 0.0, 1.0], flags=pybullet.URDF_USE_INERTIA_FROM_FILE
+        )
+        self._urdf_path = str(urdf_path)
+        self._joint_index: dict[str, int] = {}
+        self._link_index: dict[str, int] = {}
+        self._effort_limit: dict[str, float] = {}
+        for index in range(client.getNumJoints(self._robot)):
+            info = client.getJointInfo(self._robot, index)
+            joint_name, joint_type, link_name = info[1].decode(), info[2], info[12].decode()
+            self._link_index[link_name] = index
+            if joint_type == pybullet.JOINT_REVOLUTE:
+                self._joint_index[joint_name] = index
+                self._effort_limit[joint_name] = float(info[10])
+        for foot in FOOT_LINK_NAMES:
+            if foot not in self._link_index:
+                raise RobotModelError(self._urdf_path, foot, list(self._link_index))
+        self._foot_index = {foot: self._link_index[foot] for foot in FOOT_LINK_NAMES}
+        self._index_to_link = {index: name for name, index in self._link_index.items()}
+        self._index_to_link[-1] = "base"
+        self._joint_names = tuple(self._joint_index)
+        self._joint_ids = [self._joint_index[name] for name in self._joint_names]
+        self._link_ids = list(range(client.getNumJoints(self._robot)))
+        self._link_masses = np.array([client.getDynamicsInfo(self._robot, i)[0] for i in self._link_ids])
+        self._base_mass = client.getDynamicsInfo(self._robot, -1)[0]
+        self._total_mass = self._base_mass + float(self._link_masses.sum())
+        for link in [-1] + self._link_ids:
+            client.changeDynamics(self._robot, link, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0)
+        for foot_id in self._foot_index.values():
+            client.changeDynamics(
+                self._robot,
+                foot_id,
+                lateralFriction=contact.lateral_friction,
+                spinningFriction=contact.spinning_friction,
+                rollingFriction=contact.rolling_friction,
+                restitution=contact.restitution,
+            )
+        self._disable_default_motors()
+        self._tick = 0
+        self._closed = False
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Actuated joint names in the URDF order."""
+        return self._joint_names
+
+    @property
+    def effort_limits_nm(self) -> dict[str, float]:
+        """Torque limit of each actuated joint, read from the URDF [N m]."""
+        return dict(self._effort_limit)
+
+    def _build_terrain(self, terrain: TerrainDescription) -> list[int]:
+        client = self._client
+        plane_shape = client.createCollisionShape(pybullet.GEOM_PLANE)
+        ids = [client.createMultiBody(0.0, plane_shape, -1, [0.0, 0.0, 0.0])]
+        for box in terrain.boxes:
+            shape = client.createCollisionShape(pybullet.GEOM_BOX, halfExtents=list(box.half_extents_m))
+            visual = client.createVisualShape(
+                pybullet.GEOM_BOX, halfExtents=list(box.half_extents_m), rgbaColor=[0.6, 0.6, 0.6, 1.0]
+            )
+            orientation = client.getQuaternionFromEuler([0.0, box.pitch_rad, box.yaw_rad])
+            ids.append(client.createMultiBody(0.0, shape, visual, list(box.centre_in_world), orientation))
+        for region in terrain.regions:
+            # Visual only: no collision shape, so regions never touch the robot.
+            visual = client.createVisualShape(
+                pybullet.GEOM_BOX,
+                halfExtents=[region.half_extents_m[0], region.half_extents_m[1], 0.001],
+                rgbaColor=list(region.rgba),
+            )
+            ids.append(client.createMultiBody(0.0, -1, visual, list(region.centre_in_world)))
+        for body in ids:
+            client.changeDynamics(
+                body,
+                -1,
+                lateralFriction=self._contact.lateral_friction,
+                spinningFriction=self._contact.spinning_friction,
+                rollingFriction=self._contact.rolling_friction,
+                restitution=self._contact.restitution,
+            )
+        return ids
+
+    def _disable_default_motors(self) -> None:
+        self._client.setJointMotorControlArray(
+            self._robot, self._joint_ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * len(self._joint_ids)
+        )
+
+    def reset(self, initial_state: InitialState) -> Observation:
+        """Place the robot at rest in ``initial_state``; see SimBackend.reset."""
+        if self._closed:
+            raise BackendClosedError()
+        client = self._client
+        orientation = client.getQuaternionFromEuler([0.0, 0.0, initial_state.base_yaw_rad])
+        client.resetBasePositionAndOrientation(
+            self._robot, list(initial_state.base_position_in_world), orientation
+        )
+        client.resetBaseVelocity(self._robot, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+        for name, index in self._joint_index.items():
+            client.resetJointState(self._robot, index, initial_state.joint_positions_rad.get(name, 0.0), 0.0)
+        self._disable_default_motors()
+        self._tick = 0
+        return self._observe()
+
+    def step(self, torques_by_joint_name_nm: dict[str, float]) -> Observation:
+        """Apply clipped joint torques for one tick; see SimBackend.step."""
+        if self._closed:
+            raise BackendClosedError()
+        torques = []
+        for name in self._joint_names:
+            limit = self._effort_limit[name]
+            torques.append(float(np.clip(torques_by_joint_name_nm.get(name, 0.0), -limit, limit)))
+        self._client.setJointMotorControlArray(self._robot, self._joint_ids, pybullet.TORQUE_CONTROL, forces=torques)
+        self._client.stepSimulation()
+        self._tick += 1
+        return self._observe()
+
+    def close(self) -> None:
+        """Disconnect from PyBullet."""
+        if not self._closed:
+            self._client.disconnect()
+            self._closed = True
+
+    def _observe(self) -> Observation:
+        client = self._client
+        position, quat = client.getBasePositionAndOrientation(self._robot)
+        linear, angular = client.getBaseVelocity(self._robot)
+        world_T_base = np.eye(4)
+        world_T_base[:3, :3] = _quat_to_matrix(quat)
+        world_T_base[:3, 3] = position
+        joint_states = client.getJointStates(self._robot, self._joint_ids)
+        positions = {name: state[0] for name, state in zip(self._joint_names, joint_states)}
+        velocities = {name: state[1] for name, state in zip(self._joint_names, joint_states)}
+        link_states = client.getLinkStates(self._robot, self._link_ids, computeLinkVelocity=1)
+        link_com = np.array([state[0] for state in link_states])
+        link_com_velocity = np.array([state[6] for state in link_states])
+        com = (self._base_mass * np.array(position) + self._link_masses @ link_com) / self._total_mass
+        com_velocity = (self._base_mass * np.array(linear) + self._link_masses @ link_com_velocity) / self._total_mass
+        forces = {foot: np.zeros(3) for foot in FOOT_LINK_NAMES}
+        touching = {foot: False for foot in FOOT_LINK_NAMES}
+        non_foot: set[str] = set()
+        foot_by_index = {index: foot for foot, index in self._foot_index.items()}
+        for point in client.getContactPoints(bodyA=self._robot):
+            if point[2] == self._robot:
+                continue
+            link = point[3]
+            if link in foot_by_index:
+                foot = foot_by_index[link]
+                touching[foot] = True
+                # Force on the robot: normal along normalOnB (B -> A) plus the two friction terms.
+                forces[foot] += (
+                    point[9] * np.array(point[7]) + point[10] * np.array(point[11]) + point[12] * np.array(point[13])
+                )
+            else:
+                non_foot.add(self._index_to_link[link])
+        feet = {}
+        for foot, index in self._foot_index.items():
+            feet[foot] = FootContact(
+                in_contact=touching[foot],
+                force_in_world=forces[foot],
+                position_in_world=np.array(link_states[index][4]),
+            )
+        return Observation(
+            time_s=self._tick * self.time_step_s,
+            tick=self._tick,
+            base=BaseState(world_T_base, np.array(linear), np.array(angular)),
+            joint_positions_rad=positions,
+            joint_velocities_rad_s=velocities,
+            com_position_in_world=com,
+            com_velocity_in_world=com_velocity,
+            foot_contacts=feet,
+            non_foot_contact_links=tuple(sorted(non_foot)),
+        )

@@ -1,0 +1,89 @@
+"""Typed terrain description: collision boxes (levels, stairs, ramps, obstacles) and visual-only regions.
+
+The description is the backend-independent input of the terrain builder in
+sim_bridge.pybullet_backend; ``terrain_from_environment`` adapts the planner's Environment.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sim_bridge.exceptions import TerrainError
+
+
+@dataclass(frozen=True)
+class TerrainBox:
+    """A solid box. centre_in_world [m], half_extents_m [m] (x, y, z in the box frame),
+    yaw_rad and pitch_rad [rad] (a ramp is a pitched box)."""
+
+    centre_in_world: tuple[float, float, float]
+    half_extents_m: tuple[float, float, float]
+    yaw_rad: float = 0.0
+    pitch_rad: float = 0.0
+
+    def __post_init__(self) -> None:
+        if min(self.half_extents_m) <= 0.0:
+            raise TerrainError(
+                f"TerrainBox half_extents_m={self.half_extents_m}: every half extent must be > 0 m; "
+                "give the box a positive size in x, y and z"
+            )
+
+    @property
+    def top_z_m(self) -> float:
+        """Height of the top face for an unpitched box [m]."""
+        return self.centre_in_world[2] + self.half_extents_m[2]
+
+
+@dataclass(frozen=True)
+class TerrainRegion:
+    """A visual-only rectangle (no collision) that marks an LTL region. rgba in [0, 1]."""
+
+    name: str
+    centre_in_world: tuple[float, float, float]
+    half_extents_m: tuple[float, float]
+    rgba: tuple[float, float, float, float] = (0.2, 0.4, 1.0, 0.4)
+
+
+@dataclass(frozen=True)
+class TerrainDescription:
+    """Flat ground plane at z = 0 plus boxes and regions."""
+
+    boxes: tuple[TerrainBox, ...] = field(default_factory=tuple)
+    regions: tuple[TerrainRegion, ...] = field(default_factory=tuple)
+
+    def height_at(self, x_m: float, y_m: float) -> float:
+        """Highest top face of unrotated, unpitched boxes over (x, y), or 0 for the plane [m]."""
+        height = 0.0
+        for box in self.boxes:
+            cx, cy, _ = box.centre_in_world
+            hx, hy, _ = box.half_extents_m
+            inside = abs(x_m - cx) <= hx and abs(y_m - cy) <= hy
+            if inside and box.yaw_rad == 0.0 and box.pitch_rad == 0.0:
+                height = max(height, box.top_z_m)
+        return height
+
+
+def stairs(
+    first_step_x_m: float, rise_m: float, run_m: float, count: int, width_m: float = 2.0, top_length_m: float = 2.0
+) -> tuple[TerrainBox, ...]:
+    """Straight stairs along +x: ``count`` steps of ``rise_m`` and ``run_m``; the last is a landing."""
+    boxes = []
+    for index in range(count):
+        height = rise_m * (index + 1)
+        length = run_m if index < count - 1 else top_length_m
+        x_start = first_step_x_m + run_m * index
+        boxes.append(
+            TerrainBox(
+                centre_in_world=(x_start + length / 2.0, 0.0, height / 2.0),
+                half_extents_m=(length / 2.0, width_m / 2.0, height / 2.0),
+            )
+        )
+    return tuple(boxes)
+
+
+def box_corners_xy(box: TerrainBox) -> np.ndarray:
+    """The four xy corners of a box's footprint in world [m] (4x2)."""
+    hx, hy, _ = box.half_extents_m
+    c, s = np.cos(box.yaw_rad), np.sin(box.yaw_rad)
+    local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
+    return local @ np.array([[c, s], [-s, c]]) + np.array(box.centre_in_world[:2])
