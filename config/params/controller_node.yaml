@@ -1,0 +1,5 @@
+# ROS parameter file of controller_node (qp_controller/controller_node.py).
+controller_node:
+  ros__parameters:
+    # Ticks between /controller/diagnostics messages (1: every tick) [-].
+    diagnostics_stride: 1

@@ -1,0 +1,17 @@
+# ROS parameter file of planner_node (ltl_planner/planner_node.py).
+planner_node:
+  ros__parameters:
+    # Environment: a name in config/environments (without .yaml) or a path.
+    environment: env1
+    # Keyframe selection scenario of paper Sec. VI (scn1: the rules of Example 3).
+    scenario: scn1
+    # A* heuristic (paper Sec. V: automaton level sets).
+    heuristic: levels
+    # Wall-clock bound of one planning request [s]; past it the task is answered `failed`.
+    timeout_s: 60.0
+    # Longer tasks are rejected at once, without reaching the parser [characters].
+    max_task_chars: 65536
+    # Address-space cap of the planning worker process [MiB]; 0 for none.
+    worker_memory_limit_mb: 4096
+    # Every n-th CoM sample goes into /plan/com_path [-].
+    com_path_stride: 10

@@ -1,0 +1,13 @@
+# ROS parameter file of sim_node (sim_bridge/sim_node.py).
+sim_node:
+  ros__parameters:
+    environment: env1
+    gui: false
+    # Wall-clock wait for the command of a tick before the last command is held [s].
+    command_timeout_s: 0.05
+    # Wall-clock wait for the controller's first command before the run is abandoned [s].
+    startup_timeout_s: 120.0
+    # Consecutive held ticks after which the controller is declared dead and sim_node exits [-].
+    max_consecutive_missed_commands: 200
+    # Ticks between /sim/diagnostics reports [-].
+    diagnostics_period_ticks: 100

@@ -1,0 +1,226 @@
+"""``ltl_launch``: start the node graph as processes, like ``ros2 launch`` does, and supervise it.
+
+    ltl_launch --env env1 [--task F] [--record PATH.mcap] [--gui] [--until-done] [--timeout SIM_S] [--foxglove]
+
+Each node runs as ``python -m <module> --ros-args -r __node:=NAME -p use_sim_time:=true
+--params-file config/params/NAME.yaml [-p ...]``, so the same command line starts it alone.
+A required node that dies stops the others and the launcher exits non-zero naming it and its exit
+code; SIGINT/SIGTERM stop everything cleanly (SIGINT to the children, wait, then SIGTERM/SIGKILL),
+the recorder last so the bag is finalised.
+"""
+
+import argparse
+import signal
+import sys
+import threading
+import time
+
+from ltl_locomotion.config_paths import node_params_file, resolve_environment
+from ltl_locomotion.exceptions import LtlLocomotionError
+from ltl_locomotion.process_supervisor import ProcessSpec, Supervisor
+from ltl_locomotion.run_outcome import EXIT_FAILURE, EXIT_SUCCESS, decide
+
+# Node name -> module whose main() runs it.
+NODE_MODULES = {
+    "planner_node": "ltl_planner.planner_node",
+    "task_monitor": "ltl_planner.task_monitor_node",
+    "sim_node": "sim_bridge.sim_node",
+    "controller_node": "qp_controller.controller_node",
+}
+RECORDER_MODULE = "ltl_locomotion.bag.record"
+FOXGLOVE_MODULE = "ltl_locomotion.bag.foxglove_bridge"
+# A dead node must be noticed well within the 2 s bound of issue 7.
+POLL_PERIOD_S = 0.1
+EXIT_INTERRUPTED = 130
+
+
+def node_command(node_name: str, parameters: dict, module: str | None = None) -> tuple:
+    """Return the argv that starts one node alone, with its name, sim time and parameter file."""
+    argv = [
+        sys.executable,
+        "-m",
+        module or NODE_MODULES[node_name],
+        "--ros-args",
+        "-r",
+        f"__node:={node_name}",
+        "--params-file",
+        str(node_params_file(node_name)),
+        "-p",
+        "use_sim_time:=true",
+    ]
+    for name, value in parameters.items():
+        argv += ["-p", f"{name}:={_ros_argument_value(value)}"]
+    return tuple(argv)
+
+
+def _ros_argument_value(value) -> str:
+    # -p values are parsed as YAML: booleans lower-case, strings quoted so "!" or ":" survive.
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    escaped = str(value).replace("'", "''")
+    return f"'{escaped}'"
+
+
+def build_graph(options: argparse.Namespace) -> list:
+    """Return the ProcessSpecs of the graph the options ask for, in start order."""
+    environment_path = resolve_environment(options.env)
+    child_environment = _child_environment()
+    per_node_parameters = {
+        "planner_node": {"environment": str(environment_path)},
+        "task_monitor": {"environment": str(environment_path)},
+        "sim_node": {"environment": str(environment_path), "gui": bool(options.gui)},
+        "controller_node": {},
+    }
+    selected = options.nodes.split(",") if options.nodes else list(NODE_MODULES)
+    unknown = [name for name in selected if name not in NODE_MODULES]
+    if unknown:
+        raise LtlLocomotionError(
+            f"--nodes names {unknown}, not nodes of the graph; fix: choose among {sorted(NODE_MODULES)}"
+        )
+    specs = []
+    if options.record:
+        # Started first and stopped last so it holds every message of the run.
+        specs.append(
+            ProcessSpec(
+                name="recorder",
+                argv=(sys.executable, "-m", RECORDER_MODULE, "--output", options.record),
+                stop_last=True,
+                environment=child_environment,
+            )
+        )
+    if options.foxglove:
+        specs.append(
+            ProcessSpec(
+                name="foxglove_bridge",
+                argv=(sys.executable, "-m", FOXGLOVE_MODULE),
+                required=False,
+                environment=child_environment,
+            )
+        )
+    for node_name in NODE_MODULES:
+        if node_name in selected:
+            specs.append(
+                ProcessSpec(
+                    name=node_name,
+                    argv=node_command(node_name, per_node_parameters[node_name]),
+                    environment=child_environment,
+                )
+            )
+    return specs
+
+
+def _child_environment() -> dict:
+    import os
+
+    environment = dict(os.environ)
+    # Children write into pipes; unbuffered output keeps their lines in step with each other.
+    environment["PYTHONUNBUFFERED"] = "1"
+    return environment
+
+
+def parse_arguments(argv: list | None) -> argparse.Namespace:
+    """Parse the ltl_launch command line."""
+    parser = argparse.ArgumentParser(prog="ltl_launch", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--env", default="env1", help="environment name in config/environments, or a path")
+    parser.add_argument("--task", default=None, help="LTL formula sent on /task once the planner is up")
+    parser.add_argument("--record", default=None, metavar="PATH.mcap", help="record every topic into this bag")
+    parser.add_argument("--gui", action="store_true", help="open the PyBullet GUI")
+    parser.add_argument("--until-done", action="store_true", help="exit when the task is satisfied or fails")
+    parser.add_argument("--timeout", type=float, default=0.0, metavar="SIM_SECONDS",
+                        help="with --until-done: fail after this much simulation time (0: none)")
+    parser.add_argument("--foxglove", action="store_true", help="serve the graph on ws://127.0.0.1:8765")
+    parser.add_argument("--nodes", default=None, help="debugging: start only these nodes, comma-separated")
+    parser.add_argument("--sigint-timeout", type=float, default=5.0, help="seconds between SIGINT and SIGTERM")
+    return parser.parse_args(argv)
+
+
+def main(argv: list | None = None) -> int:
+    """Run the graph until Ctrl-C, a required node's death, or (with --until-done) the task's verdict."""
+    options = parse_arguments(argv)
+    try:
+        specs = build_graph(options)
+    except LtlLocomotionError as error:
+        print(f"ltl_launch: {error}", file=sys.stderr)
+        return 2
+
+    stop_requested = threading.Event()
+    received_signals = []
+
+    def _on_signal(signal_number, _frame):
+        received_signals.append(signal_number)
+        stop_requested.set()
+
+    signal.signal(signal.SIGINT, _on_signal)
+    signal.signal(signal.SIGTERM, _on_signal)
+
+    supervisor = Supervisor(specs)
+    supervisor.start()
+    watcher = _start_watcher(options) if (options.task is not None or options.until_done) else None
+    exit_code = EXIT_SUCCESS
+    try:
+        while not stop_requested.is_set():
+            death = supervisor.first_required_death(supervisor.poll_exits())
+            if death is not None:
+                print(f"ltl_launch: required node {death.describe()}; stopping the graph", file=sys.stderr)
+                exit_code = death.exit_code if death.exit_code > 0 else EXIT_FAILURE
+                break
+            if watcher is not None and options.until_done:
+                outcome = decide(watcher.node.observation(), options.timeout)
+                if outcome is not None:
+                    print(outcome.summary, flush=True)
+                    exit_code = outcome.exit_code
+                    break
+            stop_requested.wait(POLL_PERIOD_S)
+        else:
+            supervisor.log(f"[INFO] [launch]: signal {signal.Signals(received_signals[0]).name} received, stopping")
+            exit_code = EXIT_INTERRUPTED if received_signals[0] == signal.SIGINT else EXIT_SUCCESS
+    finally:
+        if watcher is not None:
+            watcher.close()
+        supervisor.stop(sigint_timeout_s=options.sigint_timeout)
+    return exit_code
+
+
+class _Watcher:
+    """The LaunchWatchNode spinning in a thread of its own rclpy context."""
+
+    def __init__(self, initial_task: str | None):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.signals import SignalHandlerOptions
+
+        from ltl_locomotion.launch_watch_node import LaunchWatchNode
+
+        self._rclpy = rclpy
+        # Our own SIGINT handler orders the shutdown; rclpy must not install one.
+        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+        self.node = LaunchWatchNode(initial_task)
+        self._executor = SingleThreadedExecutor()
+        self._executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, name="ltl_launch-watch", daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        from rclpy.executors import ExternalShutdownException
+
+        try:
+            self._executor.spin()
+        except ExternalShutdownException:
+            pass
+
+    def close(self) -> None:
+        """Stop spinning and shut the context down."""
+        self._executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        self._rclpy.try_shutdown()
+        self._thread.join(timeout=2.0)
+
+
+def _start_watcher(options: argparse.Namespace) -> _Watcher:
+    return _Watcher(options.task)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

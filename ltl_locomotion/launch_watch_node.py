@@ -1,0 +1,88 @@
+"""The launcher's own ROS participant: sends the initial task and listens to the run's verdict topics."""
+
+import threading
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from ltl_locomotion.run_outcome import RunObservation
+from ltl_locomotion_msgs.msg import ControllerDiagnostics, FootstepPlan, PlannerStatus, SimDiagnostics, TaskProgress
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+
+STATUS_QOS = QoSProfile(
+    depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+)
+
+
+class LaunchWatchNode(Node):
+    """Collects a RunObservation from /clock, /sim/diagnostics, /planner/status, /task/progress."""
+
+    def __init__(self, initial_task: str | None):
+        super().__init__("ltl_launch")
+        self._lock = threading.Lock()
+        self._observation = RunObservation(task=initial_task or "")
+        self._initial_task = initial_task
+        self._task_sent = False
+        self._task_publisher = self.create_publisher(String, "/task", 10)
+        self.create_subscription(Clock, "/clock", self._on_clock, 10)
+        self.create_subscription(SimDiagnostics, "/sim/diagnostics", self._on_sim_diagnostics, 10)
+        self.create_subscription(PlannerStatus, "/planner/status", self._on_planner_status, STATUS_QOS)
+        self.create_subscription(TaskProgress, "/task/progress", self._on_progress, 10)
+        self.create_subscription(FootstepPlan, "/plan/footsteps", self._on_plan, STATUS_QOS)
+        self.create_subscription(ControllerDiagnostics, "/controller/diagnostics", self._on_controller, 10)
+        if initial_task is not None:
+            # /task is volatile: publish only once the planner's subscription has matched ours.
+            self._send_timer = self.create_timer(0.1, self._send_initial_task)
+
+    def observation(self) -> RunObservation:
+        """Return a copy of what has been heard so far."""
+        with self._lock:
+            return RunObservation(**vars(self._observation))
+
+    def _send_initial_task(self) -> None:
+        if self._task_sent or self._task_publisher.get_subscription_count() == 0:
+            return
+        self._task_publisher.publish(String(data=self._initial_task))
+        self._task_sent = True
+        self._send_timer.cancel()
+        self.get_logger().info(f"sent task {self._initial_task!r} on /task")
+
+    def _on_clock(self, message: Clock) -> None:
+        with self._lock:
+            self._observation.sim_time_s = message.clock.sec + 1e-9 * message.clock.nanosec
+
+    def _on_sim_diagnostics(self, message: SimDiagnostics) -> None:
+        with self._lock:
+            self._observation.sim_time_s = max(
+                self._observation.sim_time_s, message.header.stamp.sec + 1e-9 * message.header.stamp.nanosec
+            )
+            self._observation.real_time_factor = message.real_time_factor
+            self._observation.missed_commands = message.missed_commands
+            self._observation.fell = message.fell
+            self._observation.fall_detail = message.detail
+
+    def _on_planner_status(self, message: PlannerStatus) -> None:
+        with self._lock:
+            if self._initial_task is not None and message.task != self._initial_task:
+                return
+            self._observation.planner_state = message.state
+            self._observation.planner_detail = message.detail
+            self._observation.task = message.task
+            self._observation.num_steps = message.num_steps
+
+    def _on_progress(self, message: TaskProgress) -> None:
+        with self._lock:
+            if self._initial_task is not None and message.task != self._initial_task:
+                return
+            self._observation.verdict = message.verdict
+            self._observation.automaton_state = message.automaton_state
+            self._observation.level = message.level
+
+    def _on_plan(self, message: FootstepPlan) -> None:
+        with self._lock:
+            self._observation.num_steps = max(0, len(message.footsteps) - 1)
+
+    def _on_controller(self, message: ControllerDiagnostics) -> None:
+        with self._lock:
+            self._observation.step_index = message.step_index

@@ -1,0 +1,79 @@
+"""Decide how an ``ltl_launch --until-done`` run ends, from what the graph reported. Pure, no ROS.
+
+The run ends:
+- 0 when the task monitor reports ``satisfied`` on the simulated robot's CoM trace;
+- 1 when it reports ``violated``, the simulator reports a fall, the planner answers anything other
+  than ``succeeded``/``planning``, or simulation time passes the timeout.
+"""
+
+from dataclasses import dataclass, field
+
+EXIT_SUCCESS = 0
+EXIT_FAILURE = 1
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """Why a run ended: exit code and one summary line."""
+
+    exit_code: int
+    summary: str
+
+
+@dataclass
+class RunObservation:
+    """What the launcher has heard so far; updated from the topics by the watcher node.
+
+    Attributes:
+        sim_time_s: latest simulation time seen on /clock or /sim/diagnostics [s].
+        real_time_factor: latest reported simulated/wall time ratio [-].
+        missed_commands: lockstep misses reported by the simulator [-].
+        fell, fall_detail: fall flag and reason from /sim/diagnostics.
+        planner_state, planner_detail: latest /planner/status.
+        verdict, automaton_state, level: latest /task/progress.
+        num_steps: steps of the plan being walked [-].
+        step_index: step index reported by the controller [-].
+    """
+
+    task: str = ""
+    sim_time_s: float = 0.0
+    real_time_factor: float = float("nan")
+    missed_commands: int = 0
+    fell: bool = False
+    fall_detail: str = ""
+    planner_state: str = ""
+    planner_detail: str = ""
+    verdict: str = ""
+    automaton_state: int = -1
+    level: int = -1
+    num_steps: int = 0
+    step_index: int = 0
+    notes: list = field(default_factory=list)
+
+
+def decide(observation: RunObservation, timeout_sim_s: float) -> RunOutcome | None:
+    """Return how the run ends now, or None while it goes on."""
+    if observation.verdict == "satisfied":
+        return RunOutcome(EXIT_SUCCESS, _summary("SATISFIED", observation))
+    if observation.verdict == "violated":
+        return RunOutcome(EXIT_FAILURE, _summary("VIOLATED", observation))
+    if observation.fell:
+        return RunOutcome(EXIT_FAILURE, _summary(f"FELL ({observation.fall_detail})", observation))
+    if observation.planner_state in ("rejected", "infeasible", "failed"):
+        return RunOutcome(
+            EXIT_FAILURE,
+            _summary(f"PLANNER {observation.planner_state.upper()} ({observation.planner_detail})", observation),
+        )
+    if timeout_sim_s > 0.0 and observation.sim_time_s >= timeout_sim_s:
+        return RunOutcome(EXIT_FAILURE, _summary(f"TIMEOUT after {timeout_sim_s:g} s of simulation", observation))
+    return None
+
+
+def _summary(headline: str, observation: RunObservation) -> str:
+    return (
+        f"ltl_launch: {headline}: task {observation.task!r}, sim time {observation.sim_time_s:.3f} s, "
+        f"real-time factor {observation.real_time_factor:.3f}, planner {observation.planner_state or 'silent'}, "
+        f"monitor {observation.verdict or 'silent'} (automaton state {observation.automaton_state}, "
+        f"level {observation.level}), step {observation.step_index}/{observation.num_steps}, "
+        f"missed commands {observation.missed_commands}"
+    )

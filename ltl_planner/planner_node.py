@@ -1,0 +1,163 @@
+"""``planner_node``: LTL tasks from /task in, plans and status out. A thin shell over the planner.
+
+Subscribes /task (std_msgs/String, default QoS: reliable, volatile, depth 10).
+Publishes (reliable + transient local, so late joiners get the latest): /planner/status,
+/plan/footsteps, /plan/com_trajectory, /plan/com_path, /viz/environment, /viz/plan.
+
+Planning runs in a worker process (ltl_planner.planning_worker): the /task callback does bounded
+work only (a length check, a pipe write, a kill of the preempted worker), so the executor stays
+responsive whatever the task; a new task preempts the running one; each task gets exactly one
+final status: succeeded, infeasible, rejected, failed or preempted.
+"""
+
+import signal
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus
+from ltl_planner import messages
+from ltl_planner.plan_outcome import PLANNING, PREEMPTED, REJECTED, SUCCEEDED, PlanOutcome
+from ltl_planner.planning_worker import PlanningJob, PlanningWorker, WorkerConfig
+from nav_msgs.msg import Path
+from visualization_msgs.msg import MarkerArray
+
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Status keeps a short history so a late `ltl_send_task` still sees the state sequence of its task.
+STATUS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+TIMEOUT_CHECK_PERIOD_S = 0.1
+
+
+class PlannerNode(Node):
+    """Declares parameters, publishers and the /task subscription; hands tasks to a PlanningWorker."""
+
+    def __init__(self):
+        super().__init__("planner_node")
+        self.declare_parameter("environment", "env1")
+        self.declare_parameter("scenario", "scn1")
+        self.declare_parameter("heuristic", "levels")
+        self.declare_parameter("timeout_s", 60.0)
+        self.declare_parameter("max_task_chars", 65536)
+        self.declare_parameter("worker_memory_limit_mb", 2048)
+        self.declare_parameter("com_path_stride", 10)
+        self._timeout_s = float(self.get_parameter("timeout_s").value)
+        self._max_task_chars = int(self.get_parameter("max_task_chars").value)
+        self._com_path_stride = int(self.get_parameter("com_path_stride").value)
+
+        from ltl_locomotion.config_paths import resolve_environment
+        from ltl_planner.environment_markers import environment_markers, load_environment
+
+        environment_path = resolve_environment(str(self.get_parameter("environment").value))
+        # Loaded here too, not only in the worker: a half-valid world stops the node at start.
+        self._environment = load_environment(environment_path)
+
+        self._status_publisher = self.create_publisher(PlannerStatus, "/planner/status", STATUS_QOS)
+        self._footsteps_publisher = self.create_publisher(FootstepPlan, "/plan/footsteps", LATCHED_QOS)
+        self._com_publisher = self.create_publisher(ComTrajectory, "/plan/com_trajectory", LATCHED_QOS)
+        self._path_publisher = self.create_publisher(Path, "/plan/com_path", LATCHED_QOS)
+        self._environment_markers_publisher = self.create_publisher(MarkerArray, "/viz/environment", LATCHED_QOS)
+        self._plan_markers_publisher = self.create_publisher(MarkerArray, "/viz/plan", LATCHED_QOS)
+        self._environment_markers_publisher.publish(
+            environment_markers(self._environment, self.get_clock().now().to_msg())
+        )
+
+        self._next_job_id = 1
+        self._latest_job_id = 0
+        self._worker = PlanningWorker(
+            WorkerConfig(
+                environment_path=str(environment_path),
+                scenario=str(self.get_parameter("scenario").value),
+                heuristic=str(self.get_parameter("heuristic").value),
+                memory_limit_mb=int(self.get_parameter("worker_memory_limit_mb").value),
+            ),
+            self._on_outcome,
+        )
+        self.create_subscription(String, "/task", self._on_task, 10)
+        self.create_timer(TIMEOUT_CHECK_PERIOD_S, self._worker.check_timeout)
+        self.get_logger().info(f"planning in {environment_path}; waiting for tasks on /task")
+
+    def _now(self):
+        return self.get_clock().now().to_msg()
+
+    def _on_task(self, message: String) -> None:
+        task = message.data
+        job_id = self._next_job_id
+        self._next_job_id += 1
+        self._latest_job_id = job_id
+        if len(task) > self._max_task_chars:
+            # Answered here, not in the worker: copying megabytes through the pipe is wasted work.
+            shown = task[:40] + "..."
+            self._publish_outcome(
+                PlanOutcome(
+                    job_id, shown, REJECTED,
+                    f"task is {len(task)} characters long, over the limit max_task_chars={self._max_task_chars}; "
+                    "fix: send a shorter formula or raise max_task_chars",
+                )
+            )
+            self._worker.preempt(shown)
+            return
+        self.get_logger().info(f"task {job_id}: {task!r}")
+        self._publish_outcome(PlanOutcome(job_id, task, PLANNING, "translating the task and searching"))
+        self._worker.submit(PlanningJob(job_id, task), self._timeout_s)
+
+    def _on_outcome(self, outcome: PlanOutcome) -> None:
+        # Runs in a worker reader thread; rclpy publishers are thread-safe.
+        if outcome.job_id != self._latest_job_id and outcome.state != PREEMPTED:
+            return  # an answer that raced with its preemption: the preempted status already went out
+        self._publish_outcome(outcome)
+
+    def _publish_outcome(self, outcome: PlanOutcome) -> None:
+        stamp = self._now()
+        if outcome.state == SUCCEEDED:
+            # Plan before status: whoever waits for `succeeded` finds the plan already latched.
+            self._footsteps_publisher.publish(messages.footstep_plan(outcome, stamp))
+            self._com_publisher.publish(messages.com_trajectory(outcome, stamp))
+            self._path_publisher.publish(messages.com_path(outcome, stamp, self._com_path_stride))
+            self._plan_markers_publisher.publish(messages.plan_markers(outcome, stamp))
+        self._status_publisher.publish(messages.planner_status(outcome, stamp))
+        line = f"task {outcome.job_id} {outcome.state}: {outcome.detail.splitlines()[0] if outcome.detail else ''}"
+        # rclpy requires one severity per call site, hence two calls.
+        if outcome.state in (PLANNING, SUCCEEDED):
+            self.get_logger().info(line)
+        else:
+            self.get_logger().warning(line)
+
+    def destroy_node(self) -> None:
+        """Kill the planning worker processes with the node."""
+        self._worker.close()
+        super().destroy_node()
+
+
+def main(args=None) -> int:
+    """Run the planner node until SIGINT/SIGTERM."""
+    from ltl_planner.exceptions import LtlPlannerError
+    from ltl_locomotion.exceptions import LtlLocomotionError
+
+    rclpy.init(args=args)
+    try:
+        try:
+            node = PlannerNode()
+        except (LtlPlannerError, LtlLocomotionError) as error:
+            print(f"planner_node: cannot start: {error}", file=sys.stderr)
+            return 2
+        executor = MultiThreadedExecutor(num_threads=2)
+        executor.add_node(node)
+        try:
+            executor.spin()
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            # A second Ctrl-C must not interrupt the clean-up of the worker processes.
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,145 @@
+"""``task_monitor``: runs the task automaton over the labels of the measured /sim/com trace.
+
+Subscribes /plan/footsteps (the task of the plan being walked; latched), /sim/com (ground-truth
+CoM, 1 kHz) and /controller/diagnostics (step boundaries: a change of step_index, or phase
+``done``). Publishes /task/progress (ltl_locomotion_msgs/TaskProgress) for every sample read and
+whenever the verdict changes. The pure core is ltl_planner.monitor.TaskMonitor.
+
+Reads with a WaitSet + take loop (ltl_locomotion.take_loop_node): 2 kHz of input through an
+executor would cost a large share of a core that the lockstep needs.
+"""
+
+import signal
+import sys
+
+import rclpy
+from geometry_msgs.msg import PointStamped
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+
+from ltl_locomotion.take_loop_node import TakeLoop
+from ltl_locomotion_msgs.msg import ControllerDiagnostics, FootstepPlan, TaskProgress
+from ltl_planner.monitor import PENDING, TaskMonitor
+
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+STREAM_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+WAIT_TIMEOUT_S = 0.1
+
+
+class TaskMonitorNode(Node):
+    """Feeds a TaskMonitor from the take loop and publishes its state."""
+
+    def __init__(self):
+        super().__init__("task_monitor")
+        self.declare_parameter("environment", "env1")
+        self.declare_parameter("sample_stride", 10)
+        from ltl_locomotion.config_paths import resolve_environment
+        from ltl_planner.environment_markers import load_environment
+
+        self._environment = load_environment(resolve_environment(str(self.get_parameter("environment").value)))
+        self._sample_stride = max(1, int(self.get_parameter("sample_stride").value))
+        self._progress_publisher = self.create_publisher(TaskProgress, "/task/progress", 10)
+        self._plan_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", lambda _m: None, LATCHED_QOS)
+        self._com_subscription = self.create_subscription(PointStamped, "/sim/com", lambda _m: None, STREAM_QOS)
+        self._diagnostics_subscription = self.create_subscription(
+            ControllerDiagnostics, "/controller/diagnostics", lambda _m: None, STREAM_QOS
+        )
+        self._take_loop = TakeLoop(self, [self._plan_subscription, self._com_subscription, self._diagnostics_subscription])
+        self._monitor = None
+        self._samples_seen = 0
+        self._step_index = None
+        self._last_stamp = None
+        self._stop = False
+
+    def request_stop(self, *_args) -> None:
+        """Leave the loop (SIGINT/SIGTERM)."""
+        self._stop = True
+
+    def _labeller(self, com_position_in_world):
+        return self._environment.label(float(com_position_in_world[0]), float(com_position_in_world[1]),
+                                       float(com_position_in_world[2]))
+
+    def _start_task(self, plan: FootstepPlan) -> None:
+        from ltl_planner.automaton import AutomatonError, translate
+
+        try:
+            dfa = translate(plan.task)
+        except AutomatonError as error:
+            # The planner only publishes plans of tasks it translated; say so if that ever breaks.
+            self.get_logger().error(f"cannot monitor task {plan.task!r}: {error}")
+            self._monitor = None
+            return
+        self._monitor = TaskMonitor(dfa, self._labeller)
+        self._step_index = None
+        self.get_logger().info(f"monitoring task {plan.task!r} ({dfa.num_states} automaton states)")
+
+    def _publish(self, state) -> None:
+        message = TaskProgress(
+            task=state.task,
+            automaton_state=state.automaton_state,
+            level=state.level,
+            verdict=state.verdict,
+            labels=list(state.labels),
+        )
+        if self._last_stamp is not None:
+            message.header.stamp = self._last_stamp
+        message.header.frame_id = "world"
+        self._progress_publisher.publish(message)
+
+    def run(self) -> None:
+        """Take and process messages until stopped."""
+        while not self._stop and rclpy.ok():
+            self._take_loop.wait(WAIT_TIMEOUT_S)
+            for subscription, message in self._take_loop.take_all():
+                if subscription is self._plan_subscription:
+                    self._start_task(message)
+                elif self._monitor is None:
+                    continue
+                elif subscription is self._com_subscription:
+                    self._samples_seen += 1
+                    if self._samples_seen % self._sample_stride:
+                        continue
+                    self._last_stamp = message.header.stamp
+                    before = self._monitor.state().verdict
+                    state = self._monitor.read_sample((message.point.x, message.point.y, message.point.z))
+                    self._publish(state)
+                    if state.verdict != before:
+                        self.get_logger().info(f"task {state.task!r}: {state.verdict} at q={state.automaton_state}")
+                else:
+                    boundary = (self._step_index is not None and message.step_index != self._step_index) or (
+                        message.phase == "done"
+                    )
+                    self._step_index = message.step_index
+                    if boundary and self._monitor.state().verdict == PENDING:
+                        state = self._monitor.step_boundary()
+                        if state.verdict != PENDING:
+                            self._publish(state)
+                            self.get_logger().info(f"task {state.task!r}: {state.verdict} at a step boundary")
+
+
+def main(args=None) -> int:
+    """Run the task monitor until SIGINT/SIGTERM."""
+    from ltl_locomotion.exceptions import LtlLocomotionError
+    from ltl_planner.exceptions import LtlPlannerError
+
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        try:
+            node = TaskMonitorNode()
+        except (LtlPlannerError, LtlLocomotionError) as error:
+            print(f"task_monitor: cannot start: {error}", file=sys.stderr)
+            return 2
+        signal.signal(signal.SIGINT, node.request_stop)
+        signal.signal(signal.SIGTERM, node.request_stop)
+        try:
+            node.run()
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

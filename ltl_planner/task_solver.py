@@ -1,0 +1,75 @@
+"""One task in, one PlanOutcome out: validate the formula against the environment, then plan.
+
+Runs inside the planning worker process (ltl_planner.planning_worker). Every way a task can fail
+becomes a PlanOutcome with a state and a detail that names the problem and the fix:
+
+- not LTL (LtlSyntaxError)                      -> rejected, with the column;
+- too large to translate (TranslationLimitError) -> rejected, with the limit;
+- propositions the environment does not define  -> rejected, naming them and the known ones;
+- no finite trace satisfies it                  -> infeasible;
+- the A* search finds no plan                   -> infeasible, with the planner's reason.
+"""
+
+import time
+
+from ltl_planner.automaton import AutomatonError, LtlSyntaxError, translate
+from ltl_planner.plan_outcome import FAILED, INFEASIBLE, REJECTED, SUCCEEDED, PlanOutcome
+from ltl_planner.planner_result_adapter import outcome_from_planner_result
+
+
+class TaskSolver:
+    """Holds the loaded environment and planner settings shared by every task of a worker.
+
+    Args:
+        environment_path: environment YAML file.
+        scenario: keyframe selection scenario (paper Sec. VI, scn. 1/2).
+        heuristic: A* heuristic name (paper Sec. V).
+    """
+
+    def __init__(self, environment_path: str, scenario: str, heuristic: str):
+        from ltl_planner.environment.environment import Environment
+
+        self.environment = Environment.from_yaml(environment_path)
+        self.scenario = scenario
+        self.heuristic = heuristic
+
+    def solve(self, job_id: int, task: str) -> PlanOutcome:
+        """Answer one task (never raises for a bad task: the answer says what is wrong)."""
+        started = time.perf_counter()
+
+        def answer(state: str, detail: str, **fields) -> PlanOutcome:
+            return PlanOutcome(job_id, task, state, detail, planning_time_s=time.perf_counter() - started, **fields)
+
+        if not task.strip():
+            return answer(REJECTED, "the task is empty; fix: send an LTL formula such as \"F red & G !obstacle\"")
+        try:
+            dfa = translate(task)
+        except LtlSyntaxError as error:
+            return answer(REJECTED, f"syntax error at column {error.column}: {error}")
+        except AutomatonError as error:
+            return answer(REJECTED, f"cannot translate the task: {error}")
+        known = tuple(self.environment.propositions)
+        unknown = [name for name in dfa.propositions if name not in known]
+        if unknown:
+            return answer(
+                REJECTED,
+                f"unknown propositions {', '.join(unknown)}: environment '{self.environment.name}' defines "
+                f"{', '.join(known)}; fix: use only these names",
+                automaton_states=dfa.num_states,
+            )
+        if dfa.is_unsatisfiable:
+            return answer(
+                INFEASIBLE, "no trace satisfies the task (its automaton's initial state is a sink)",
+                automaton_states=dfa.num_states,
+            )
+        from ltl_planner.exceptions import LtlPlannerError
+        from ltl_planner.planner import plan
+
+        try:
+            result = plan(self.environment, task, scenario=self.scenario, heuristic=self.heuristic)
+        except LtlPlannerError as error:
+            return answer(FAILED, f"planner error: {error}", automaton_states=dfa.num_states)
+        outcome = outcome_from_planner_result(job_id, task, result)
+        if outcome.state not in (SUCCEEDED, INFEASIBLE, FAILED):
+            return answer(FAILED, f"planner returned the unknown status {outcome.state!r}")
+        return outcome

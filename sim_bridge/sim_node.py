@@ -1,0 +1,275 @@
+"""``sim_node``: the PyBullet backend as a ROS node, in lockstep with the controller at 1 kHz.
+
+Every tick k (stamp k * 1 ms of simulation time) it publishes /clock (rosgraph_msgs/Clock),
+/joint_states (sensor_msgs/JointState: positions, velocities, and the efforts applied on the tick
+that led here), /sim/odom (nav_msgs/Odometry, base ground truth: pose in ``world``, twist in
+``base`` as REP 105 asks) and /sim/com (geometry_msgs/PointStamped, ground-truth CoM in
+``world``); then it waits for /controller/effort stamped with tick k and steps. See
+ltl_locomotion.lockstep for the timeout rule; /sim/diagnostics reports ticks, misses, the
+real-time factor and falls every ``diagnostics_period_ticks``.
+
+The loop is a WaitSet + take loop (ltl_locomotion.take_loop_node), not an executor: this node has
+no callbacks to run besides the command it waits for, and the executor's overhead per message is
+what limits rclpy's rate.
+"""
+
+import signal
+import sys
+import time
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import PointStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
+
+from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor
+from ltl_locomotion.take_loop_node import TakeLoop
+from ltl_locomotion_msgs.msg import SimDiagnostics
+
+WORLD_FRAME_ID = "world"
+BASE_FRAME_ID = "base"
+# The lockstep topics: reliable, keep last, so no tick's message is dropped between two processes.
+LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+EXIT_CONTROLLER_SILENT = 3
+
+
+def _stamp(stamp_ns: int) -> Time:
+    return Time(sec=stamp_ns // 1_000_000_000, nanosec=stamp_ns % 1_000_000_000)
+
+
+def _quaternion_xyzw(rotation: np.ndarray) -> tuple:
+    # Shepperd's method, stable for every rotation.
+    m = rotation
+    trace = m[0, 0] + m[1, 1] + m[2, 2]
+    if trace > 0.0:
+        s = 2.0 * np.sqrt(trace + 1.0)
+        return ((m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s)
+    i = int(np.argmax(np.diag(m)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[i] = 0.25 * s
+    q[j] = (m[j, i] + m[i, j]) / s
+    q[k] = (m[k, i] + m[i, k]) / s
+    q[3] = (m[k, j] - m[j, k]) / s
+    return tuple(q)
+
+
+class SimNode(Node):
+    """Publishers, the effort subscription and the lockstep loop around a SimBackend."""
+
+    def __init__(self, backend_factory):
+        """``backend_factory(environment_name_or_path, gui) -> (SimBackend, InitialState)``."""
+        super().__init__("sim_node")
+        self.declare_parameter("environment", "env1")
+        self.declare_parameter("gui", False)
+        self.declare_parameter("command_timeout_s", 0.05)
+        self.declare_parameter("startup_timeout_s", 120.0)
+        self.declare_parameter("max_consecutive_missed_commands", 200)
+        self.declare_parameter("diagnostics_period_ticks", 100)
+        self.declare_parameter("max_ticks", 0)
+        parameter = lambda name: self.get_parameter(name).value  # noqa: E731
+        self._startup_timeout_s = float(parameter("startup_timeout_s"))
+        self._diagnostics_period = max(1, int(parameter("diagnostics_period_ticks")))
+        self._max_ticks = int(parameter("max_ticks"))
+        self._backend, self._initial_state = backend_factory(str(parameter("environment")), bool(parameter("gui")))
+        self._time_step_s = float(self._backend.time_step_s)
+        self._lockstep = Lockstep(
+            LockstepConfig(
+                time_step_ns=int(round(self._time_step_s * 1e9)),
+                command_timeout_s=float(parameter("command_timeout_s")),
+                max_consecutive_missed_commands=int(parameter("max_consecutive_missed_commands")),
+            )
+        )
+        self._real_time_factor = RealTimeFactor(self._time_step_s)
+        self._clock_publisher = self.create_publisher(Clock, "/clock", LOCKSTEP_QOS)
+        self._joint_publisher = self.create_publisher(JointState, "/joint_states", LOCKSTEP_QOS)
+        self._odom_publisher = self.create_publisher(Odometry, "/sim/odom", LOCKSTEP_QOS)
+        self._com_publisher = self.create_publisher(PointStamped, "/sim/com", LOCKSTEP_QOS)
+        self._diagnostics_publisher = self.create_publisher(SimDiagnostics, "/sim/diagnostics", 10)
+        self._effort_subscription = self.create_subscription(
+            JointState, "/controller/effort", lambda _message: None, LOCKSTEP_QOS
+        )
+        self._take_loop = TakeLoop(self, [self._effort_subscription])
+        self._torques_nm = {}
+        self._fell = False
+        self._fall_detail = ""
+        # Messages reused every tick: building them is a measurable share of a 1 ms tick.
+        self._joint_message = JointState()
+        self._odom_message = Odometry()
+        self._odom_message.header.frame_id = WORLD_FRAME_ID
+        self._odom_message.child_frame_id = BASE_FRAME_ID
+        self._com_message = PointStamped()
+        self._com_message.header.frame_id = WORLD_FRAME_ID
+        self._stop = False
+
+    def request_stop(self, *_args) -> None:
+        """Leave the loop after the current tick (SIGINT/SIGTERM)."""
+        self._stop = True
+
+    def _publish_state(self, observation) -> None:
+        stamp = _stamp(self._lockstep.stamp_ns())
+        self._clock_publisher.publish(Clock(clock=stamp))
+        joints = self._joint_message
+        joints.header.stamp = stamp
+        names = list(observation.joint_positions_rad)
+        joints.name = names
+        joints.position = [float(observation.joint_positions_rad[n]) for n in names]
+        joints.velocity = [float(observation.joint_velocities_rad_s[n]) for n in names]
+        joints.effort = [float(self._torques_nm.get(n, 0.0)) for n in names]
+        self._joint_publisher.publish(joints)
+        odom = self._odom_message
+        odom.header.stamp = stamp
+        base = observation.base
+        position = base.position_in_world
+        odom.pose.pose.position.x, odom.pose.pose.position.y, odom.pose.pose.position.z = (float(v) for v in position)
+        qx, qy, qz, qw = _quaternion_xyzw(base.world_R_base)
+        orientation = odom.pose.pose.orientation
+        orientation.x, orientation.y, orientation.z, orientation.w = float(qx), float(qy), float(qz), float(qw)
+        base_R_world = base.world_R_base.T
+        linear_in_base = base_R_world @ base.linear_velocity_base_in_world
+        angular_in_base = base_R_world @ base.angular_velocity_base_in_world
+        twist = odom.twist.twist
+        twist.linear.x, twist.linear.y, twist.linear.z = (float(v) for v in linear_in_base)
+        twist.angular.x, twist.angular.y, twist.angular.z = (float(v) for v in angular_in_base)
+        self._odom_publisher.publish(odom)
+        com = self._com_message
+        com.header.stamp = stamp
+        com.point.x, com.point.y, com.point.z = (float(v) for v in observation.com_position_in_world)
+        self._com_publisher.publish(com)
+
+    def _wait_for_command(self, timeout_s: float) -> bool:
+        """Take commands until the one for the current tick arrives or ``timeout_s`` passes."""
+        deadline = time.perf_counter() + timeout_s
+        while not self._stop:
+            for _, command in self._take_loop.take_all():
+                stamp_ns = command.header.stamp.sec * 1_000_000_000 + command.header.stamp.nanosec
+                if self._lockstep.answers_current_tick(stamp_ns):
+                    self._torques_nm = dict(zip(command.name, command.effort))
+                    return True
+                # Older stamps answer ticks already held: they are late, not lost; drop them.
+            remaining_s = deadline - time.perf_counter()
+            if remaining_s <= 0.0:
+                return False
+            self._take_loop.wait(remaining_s)
+        return False
+
+    def _publish_diagnostics(self, detail: str = "") -> None:
+        self._diagnostics_publisher.publish(
+            SimDiagnostics(
+                header=Header(stamp=_stamp(self._lockstep.stamp_ns()), frame_id=WORLD_FRAME_ID),
+                tick=self._lockstep.tick,
+                missed_commands=self._lockstep.missed_commands,
+                real_time_factor=float(self._real_time_factor.value),
+                fell=self._fell,
+                detail=detail or self._fall_detail,
+            )
+        )
+
+    def run(self) -> int:
+        """Reset, wait for the controller, then step in lockstep until stopped; return the exit code."""
+        from sim_bridge.fall_detection import detect_fall
+
+        observation = self._backend.reset(self._initial_state)
+        self._publish_state(observation)
+        self.get_logger().info("reset done; waiting for the controller's first command")
+        # The first command may take long (the controller builds its model); republish tick 0 so a
+        # controller that subscribes late still gets it.
+        deadline = time.perf_counter() + self._startup_timeout_s
+        while not self._wait_for_command(0.5):
+            if self._stop:
+                return 0
+            if time.perf_counter() > deadline:
+                message = f"no controller command within startup_timeout_s={self._startup_timeout_s:g} s"
+                self._publish_diagnostics(message)
+                self.get_logger().error(f"{message}; fix: start controller_node")
+                return EXIT_CONTROLLER_SILENT
+            self._publish_state(observation)
+        self.get_logger().info("controller answered; stepping in lockstep at 1 kHz")
+        self._real_time_factor.update(self._lockstep.tick)
+        try:
+            while not self._stop:
+                observation = self._backend.step(self._torques_nm)
+                self._lockstep.advance()
+                if not self._fell:
+                    verdict = detect_fall(observation)
+                    if verdict.fell:
+                        self._fell, self._fall_detail = True, verdict.detail
+                        self.get_logger().error(f"robot fell at tick {self._lockstep.tick}: {verdict.detail}")
+                        self._publish_diagnostics()
+                self._publish_state(observation)
+                if self._lockstep.tick % self._diagnostics_period == 0:
+                    self._real_time_factor.update(self._lockstep.tick)
+                    self._publish_diagnostics()
+                if self._max_ticks and self._lockstep.tick >= self._max_ticks:
+                    break
+                if self._wait_for_command(self._lockstep.config.command_timeout_s):
+                    self._lockstep.command_received()
+                elif not self._stop:
+                    self._lockstep.command_missed()
+        except ControllerSilentError as error:
+            self._publish_diagnostics(str(error))
+            self.get_logger().error(str(error))
+            return EXIT_CONTROLLER_SILENT
+        self._publish_diagnostics()
+        self.get_logger().info(
+            f"stopped at tick {self._lockstep.tick}, {self._lockstep.missed_commands} missed commands"
+        )
+        return 0
+
+    def destroy_node(self) -> None:
+        """Close the simulator with the node."""
+        self._backend.close()
+        super().destroy_node()
+
+
+def build_pybullet_backend(environment: str, gui: bool):
+    """The PyBullet backend on the environment's terrain, and the stop-state initial pose.
+
+    Needs from sim_bridge: ``terrain.terrain_from_environment(Environment) -> TerrainDescription``
+    and ``initial_state.initial_state_for(Environment) -> InitialState`` (the robot standing at the
+    environment's start pose).
+    """
+    from ltl_locomotion.config_paths import resolve_environment
+    from ltl_planner.environment.environment import Environment
+    from sim_bridge.initial_state import initial_state_for
+    from sim_bridge.pybullet_backend import PyBulletBackend
+    from sim_bridge.terrain import terrain_from_environment
+
+    world = Environment.from_yaml(resolve_environment(environment))
+    backend = PyBulletBackend(terrain=terrain_from_environment(world), gui=gui)
+    return backend, initial_state_for(world)
+
+
+def main(args=None) -> int:
+    """Run the simulator node until SIGINT/SIGTERM, or until the controller stops answering."""
+    from ltl_locomotion.exceptions import LtlLocomotionError
+    from ltl_planner.exceptions import LtlPlannerError
+    from sim_bridge.exceptions import SimBridgeError
+
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        try:
+            node = SimNode(build_pybullet_backend)
+        except (LtlLocomotionError, LtlPlannerError, SimBridgeError) as error:
+            print(f"sim_node: cannot start: {error}", file=sys.stderr)
+            return 2
+        signal.signal(signal.SIGINT, node.request_stop)
+        signal.signal(signal.SIGTERM, node.request_stop)
+        try:
+            return node.run()
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
