@@ -10,13 +10,13 @@ responsive whatever the task; a new task preempts the running one; each task get
 final status: succeeded, infeasible, rejected, failed or preempted.
 """
 
-import signal
 import sys
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
 
 from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus
@@ -30,6 +30,8 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durabi
 # Status keeps a short history so a late `ltl_send_task` still sees the state sequence of its task.
 STATUS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 TIMEOUT_CHECK_PERIOD_S = 0.1
+# How often the executor loop looks at the stop flag set by SIGINT/SIGTERM [s].
+STOP_POLL_PERIOD_S = 0.1
 
 
 class PlannerNode(Node):
@@ -134,10 +136,12 @@ class PlannerNode(Node):
 
 def main(args=None) -> int:
     """Run the planner node until SIGINT/SIGTERM."""
-    from ltl_planner.exceptions import LtlPlannerError
     from ltl_locomotion.exceptions import LtlLocomotionError
+    from ltl_locomotion.stop_signals import install_stop_handlers
+    from ltl_planner.exceptions import LtlPlannerError
 
-    rclpy.init(args=args)
+    stop_requested = install_stop_handlers()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         try:
             node = PlannerNode()
@@ -147,13 +151,13 @@ def main(args=None) -> int:
         executor = MultiThreadedExecutor(num_threads=2)
         executor.add_node(node)
         try:
-            executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
+            while not stop_requested.is_set() and rclpy.ok():
+                executor.spin_once(timeout_sec=STOP_POLL_PERIOD_S)
+        except ExternalShutdownException:
             pass
         finally:
-            # A second Ctrl-C must not interrupt the clean-up of the worker processes.
-            signal.signal(signal.SIGINT, signal.SIG_IGN)
             node.destroy_node()
+            executor.shutdown(timeout_sec=1.0)
     finally:
         rclpy.try_shutdown()
     return 0

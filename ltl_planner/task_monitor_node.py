@@ -9,8 +9,8 @@ Reads with a WaitSet + take loop (ltl_locomotion.take_loop_node): 2 kHz of input
 executor would cost a large share of a core that the lockstep needs.
 """
 
-import signal
 import sys
+import threading
 
 import rclpy
 from geometry_msgs.msg import PointStamped
@@ -50,11 +50,12 @@ class TaskMonitorNode(Node):
         self._samples_seen = 0
         self._step_index = None
         self._last_stamp = None
-        self._stop = False
+        # Replaced by main() with the Event its SIGINT/SIGTERM handlers set.
+        self.stop_requested = threading.Event()
 
     def request_stop(self, *_args) -> None:
         """Leave the loop (SIGINT/SIGTERM)."""
-        self._stop = True
+        self.stop_requested.set()
 
     def _labeller(self, com_position_in_world):
         return self._environment.label(float(com_position_in_world[0]), float(com_position_in_world[1]),
@@ -89,7 +90,7 @@ class TaskMonitorNode(Node):
 
     def run(self) -> None:
         """Take and process messages until stopped."""
-        while not self._stop and rclpy.ok():
+        while not self.stop_requested.is_set() and rclpy.ok():
             self._take_loop.wait(WAIT_TIMEOUT_S)
             for subscription, message in self._take_loop.take_all():
                 if subscription is self._plan_subscription:
@@ -123,6 +124,9 @@ def main(args=None) -> int:
     from ltl_locomotion.exceptions import LtlLocomotionError
     from ltl_planner.exceptions import LtlPlannerError
 
+    from ltl_locomotion.stop_signals import install_stop_handlers
+
+    stop_requested = install_stop_handlers()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         try:
@@ -130,8 +134,7 @@ def main(args=None) -> int:
         except (LtlPlannerError, LtlLocomotionError) as error:
             print(f"task_monitor: cannot start: {error}", file=sys.stderr)
             return 2
-        signal.signal(signal.SIGINT, node.request_stop)
-        signal.signal(signal.SIGTERM, node.request_stop)
+        node.stop_requested = stop_requested
         try:
             node.run()
         finally:

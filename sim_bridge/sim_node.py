@@ -13,8 +13,8 @@ no callbacks to run besides the command it waits for, and the executor's overhea
 what limits rclpy's rate.
 """
 
-import signal
 import sys
+import threading
 import time
 
 import numpy as np
@@ -108,11 +108,12 @@ class SimNode(Node):
         self._odom_message.child_frame_id = BASE_FRAME_ID
         self._com_message = PointStamped()
         self._com_message.header.frame_id = WORLD_FRAME_ID
-        self._stop = False
+        # Replaced by main() with the Event its SIGINT/SIGTERM handlers set.
+        self.stop_requested = threading.Event()
 
     def request_stop(self, *_args) -> None:
         """Leave the loop after the current tick (SIGINT/SIGTERM)."""
-        self._stop = True
+        self.stop_requested.set()
 
     def _publish_state(self, observation) -> None:
         stamp = _stamp(self._lockstep.stamp_ns())
@@ -148,7 +149,7 @@ class SimNode(Node):
     def _wait_for_command(self, timeout_s: float) -> bool:
         """Take commands until the one for the current tick arrives or ``timeout_s`` passes."""
         deadline = time.perf_counter() + timeout_s
-        while not self._stop:
+        while not self.stop_requested.is_set():
             for _, command in self._take_loop.take_all():
                 stamp_ns = command.header.stamp.sec * 1_000_000_000 + command.header.stamp.nanosec
                 if self._lockstep.answers_current_tick(stamp_ns):
@@ -184,7 +185,7 @@ class SimNode(Node):
         # controller that subscribes late still gets it.
         deadline = time.perf_counter() + self._startup_timeout_s
         while not self._wait_for_command(0.5):
-            if self._stop:
+            if self.stop_requested.is_set():
                 return 0
             if time.perf_counter() > deadline:
                 message = f"no controller command within startup_timeout_s={self._startup_timeout_s:g} s"
@@ -195,7 +196,7 @@ class SimNode(Node):
         self.get_logger().info("controller answered; stepping in lockstep at 1 kHz")
         self._real_time_factor.update(self._lockstep.tick)
         try:
-            while not self._stop:
+            while not self.stop_requested.is_set():
                 observation = self._backend.step(self._torques_nm)
                 self._lockstep.advance()
                 if not self._fell:
@@ -212,7 +213,7 @@ class SimNode(Node):
                     break
                 if self._wait_for_command(self._lockstep.config.command_timeout_s):
                     self._lockstep.command_received()
-                elif not self._stop:
+                elif not self.stop_requested.is_set():
                     self._lockstep.command_missed()
         except ControllerSilentError as error:
             self._publish_diagnostics(str(error))
@@ -254,6 +255,9 @@ def main(args=None) -> int:
     from ltl_planner.exceptions import LtlPlannerError
     from sim_bridge.exceptions import SimBridgeError
 
+    from ltl_locomotion.stop_signals import install_stop_handlers
+
+    stop_requested = install_stop_handlers()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         try:
@@ -261,8 +265,7 @@ def main(args=None) -> int:
         except (LtlLocomotionError, LtlPlannerError, SimBridgeError) as error:
             print(f"sim_node: cannot start: {error}", file=sys.stderr)
             return 2
-        signal.signal(signal.SIGINT, node.request_stop)
-        signal.signal(signal.SIGTERM, node.request_stop)
+        node.stop_requested = stop_requested
         try:
             return node.run()
         finally:
