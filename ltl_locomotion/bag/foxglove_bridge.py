@@ -29,6 +29,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[List[str]] = None) -> int:
     """Entry point of the bridge; returns the exit code (2 on bad arguments or missing package)."""
+    from ltl_locomotion.bag.command_line import split_ros_args
+
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         import foxglove
@@ -38,12 +40,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-    from rclpy.utilities import remove_ros_args
 
     from ltl_locomotion.bag.foxglove_bridge_node import FoxgloveBridgeNode
     from ltl_locomotion.bag.graph_subscriber_node import TopicSelection
 
-    args = build_parser().parse_args(remove_ros_args(["ltl_foxglove_bridge", *argv])[1:])
+    tool_argv, ros_argv = split_ros_args(argv)
+    args = build_parser().parse_args(tool_argv)
     if args.exclude_topics is not None:
         try:
             re.compile(args.exclude_topics)
@@ -59,7 +61,7 @@ def main(argv: Optional[List[str]] = None) -> int:
               "stop the other server on that port or pass --port", file=sys.stderr)
         return 2
     stop_requested = []
-    rclpy.init(args=["ltl_foxglove_bridge", *argv], signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=["ltl_foxglove_bridge", *ros_argv], signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, lambda signum, _frame: stop_requested.append(signum))
     signal.signal(signal.SIGTERM, lambda signum, _frame: stop_requested.append(signum))
     node = FoxgloveBridgeNode(TopicSelection(topics=tuple(args.topics), exclude_regex=args.exclude_topics), context)

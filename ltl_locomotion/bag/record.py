@@ -46,13 +46,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     """Entry point of ltl_record; returns the exit code (2 on bad arguments)."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-    from rclpy.utilities import remove_ros_args
 
     from ltl_locomotion.bag.graph_subscriber_node import TopicSelection
     from ltl_locomotion.bag.recorder_node import BagWriterThread, RecorderConfig, RecorderNode
 
+    from ltl_locomotion.bag.command_line import split_ros_args
+
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = build_parser().parse_args(remove_ros_args(["ltl_record", *argv])[1:])
+    tool_argv, ros_argv = split_ros_args(argv)
+    args = build_parser().parse_args(tool_argv)
     try:
         selection = TopicSelection(topics=tuple(args.topics), exclude_regex=_validated_regex(args.exclude_topics))
         writer_config = BagWriterConfig(chunk_size_bytes=args.chunk_size, compression=args.compression)
@@ -68,7 +70,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         stop_requested.append(signum)
 
     # Our own handlers: rclpy's would shut the context down under the take loop.
-    rclpy.init(args=["ltl_record", *argv], signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=["ltl_record", *ros_argv], signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, request_stop)
     signal.signal(signal.SIGTERM, request_stop)
     node = RecorderNode(config, writer_thread)

@@ -76,12 +76,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     from ltl_locomotion.bag.playback_schedule import check_topics_exist, select_messages, topic_selected
     from ltl_locomotion.bag.reader import check_bag_path, iter_raw_messages, read_topics
 
+    from ltl_locomotion.bag.command_line import split_ros_args
+
     argv = list(sys.argv[1:] if argv is None else argv)
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-    from rclpy.utilities import remove_ros_args
 
-    args = build_parser().parse_args(remove_ros_args(["ltl_replay", *argv])[1:])
+    tool_argv, ros_argv = split_ros_args(argv)
+    args = build_parser().parse_args(tool_argv)
     try:
         options = options_from_args(args)
         check_bag_path(args.bag)
@@ -97,7 +99,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     from ltl_locomotion.bag.replay_node import ReplayNode
 
     stop_requested = []
-    rclpy.init(args=["ltl_replay", *argv], signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=["ltl_replay", *ros_argv], signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, lambda signum, _frame: stop_requested.append(signum))
     signal.signal(signal.SIGTERM, lambda signum, _frame: stop_requested.append(signum))
     try:
