@@ -33,7 +33,7 @@ class SolverSettings:
     eps_rel: float = 0.0
     max_iterations: int = 100
     max_inner_iterations: int = 50
-    wall_clock_guard_s: float = 2e-3
+    wall_clock_guard_s: float = 5e-3
 
 
 @dataclass(frozen=True)
@@ -64,8 +64,8 @@ class ProxQpSolver:
         qp.settings.max_iter = self._settings.max_iterations
         qp.settings.max_iter_in = self._settings.max_inner_iterations
         qp.settings.verbose = False
-        qp.init(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
         qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        qp.init(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
         self._qp = qp
         self._shape = (n, n_eq, n_in)
 
@@ -83,9 +83,15 @@ class ProxQpSolver:
         else:
             self._qp.update(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
         self._qp.solve()
+        status = _STATUS.get(self._qp.results.info.status, "not_run")
+        if status != "solved":
+            # A warm start from a different contact phase can mislead ProxQP's infeasibility
+            # detection; retry once from a cold start before declaring failure.
+            self._configure(problem)
+            self._qp.solve()
+            status = _STATUS.get(self._qp.results.info.status, "not_run")
         elapsed = time.perf_counter() - start
         result = self._qp.results
-        status = _STATUS.get(result.info.status, "not_run")
         x = np.array(result.x)
         iterations = int(result.info.iter)
         if status == "solved" and not np.all(np.isfinite(x)):

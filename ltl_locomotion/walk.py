@@ -1,0 +1,199 @@
+"""``ltl_walk SCENARIO [--json] [--gui]``: closed-loop walking scenarios in PyBullet, no ROS.
+
+Scenarios: flat10 (paper Fig. 9), stairs4 (Fig. 10), turns30 (30 steps, ±0.3 rad heading
+changes and a level change), env1 (the planner's env1 plan for φ1). With --json the last output
+line is a JSON object with steps_completed, fell, com_rms_m, foot_error_m, qp_p50_ms, qp_p99_ms,
+tick_p50_ms, tick_p99_ms, sim_time_s, wall_time_s.
+"""
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from qp_controller.lip_plan import lip_walking_plan
+from qp_controller.plan import FEET, WalkingPlan
+from qp_controller.robot_model import RobotModel, load_robot_model
+from qp_controller.walking_controller import ControllerConfig, WalkingController
+from sim_bridge.backend import InitialState
+from sim_bridge.fall_detection import detect_fall
+from sim_bridge.pybullet_backend import PyBulletBackend
+from sim_bridge.terrain import TerrainBox, TerrainDescription, stairs
+
+SCENARIOS = ("flat10", "stairs4", "turns30", "env1")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A terrain and the plan to walk on it."""
+
+    name: str
+    terrain: TerrainDescription
+    plan: WalkingPlan
+
+
+@dataclass(frozen=True)
+class WalkResult:
+    """Numbers of one closed-loop run (units in the names)."""
+
+    scenario: str
+    steps_planned: int
+    steps_completed: int
+    fell: bool
+    fall_detail: str
+    com_rms_m: float
+    foot_error_m: float
+    foot_error_max_m: float
+    qp_p50_ms: float
+    qp_p99_ms: float
+    tick_p50_ms: float
+    tick_p99_ms: float
+    safe_command_ticks: int
+    sim_time_s: float
+    wall_time_s: float
+
+
+def flat_scenario(steps: int = 10) -> Scenario:
+    """Flat ground, constant heading, ``steps`` steps (the last is a capture step)."""
+    lengths = [0.2] + [0.3] * (steps - 2) + [0.15]
+    return Scenario("flat10", TerrainDescription(), lip_walking_plan(lengths, [0.0] * steps))
+
+
+def stairs_scenario() -> Scenario:
+    """Two flat steps then four stairs of 0.08 m rise and 0.4 m run, then a capture step on the landing."""
+    terrain = TerrainDescription(boxes=stairs(first_step_x_m=0.6, rise_m=0.08, run_m=0.4, count=4))
+    lengths = [0.2, 0.3, 0.3, 0.4, 0.4, 0.4, 0.4, 0.2]
+    plan = lip_walking_plan(lengths, [0.0] * len(lengths), terrain.height_at, step_duration_s=0.45)
+    return Scenario("stairs4", terrain, plan)
+
+
+def turns_scenario() -> Scenario:
+    """30 steps with heading changes of ±0.3 rad and a 0.05 m level change (a raised platform)."""
+    turns = [0.0, 0.0, 0.3, 0.3, 0.0, -0.3, -0.3, 0.0, 0.0, -0.3, 0.0, 0.3, 0.0, 0.0, 0.3,
+             0.3, 0.0, -0.3, -0.3, 0.0, 0.0, 0.3, -0.3, 0.0, 0.0, -0.3, 0.3, 0.0, 0.0, 0.0]
+    lengths = [0.2] + [0.3] * 28 + [0.15]
+    # The platform is placed where the plan passes after ~12 steps (computed on flat first).
+    flat = lip_walking_plan(lengths, turns)
+    start = flat.footsteps[14].position_in_world
+    platform = TerrainBox(centre_in_world=(start[0] + 2.5, start[1], 0.025), half_extents_m=(2.3, 3.0, 0.025))
+    terrain = TerrainDescription(boxes=(platform,))
+    return Scenario("turns30", terrain, lip_walking_plan(lengths, turns, terrain.height_at))
+
+
+def standing_posture(robot: RobotModel, plan: WalkingPlan) -> InitialState:
+    """Joint angles and base pose with both feet on their initial footsteps and the CoM at the
+    plan's first CoM sample (a point-footed robot cannot stand: the plan's small lean ahead of
+    the feet starts the walk)."""
+    left = next(f for f in plan.footsteps[:2] if f.foot == FEET[0]).position_in_world
+    right = next(f for f in plan.footsteps[:2] if f.foot == FEET[1]).position_in_world
+    data = robot.model.createData()
+    base = np.array([0.5 * (left[0] + right[0]), 0.5 * (left[1] + right[1]), 0.0])
+    base[2] = max(left[2], right[2]) + plan.com_height_m + 0.22
+    joints: dict[str, float] = {}
+    for _ in range(30):
+        joints = {}
+        for side, foot in (("left", left), ("right", right)):
+            hip = base + np.array([0.0, 0.1 if side == "left" else -0.1, 0.0])
+            dx, dy, dz = foot - hip
+            roll = float(np.arctan2(dy, -dz))
+            sagittal_z = -np.hypot(dy, dz)
+            distance = min(np.hypot(dx, sagittal_z), 0.999)
+            knee = float(np.arccos(2.0 * distance**2 - 1.0))
+            alpha = float(np.arctan2(-dx, -sagittal_z))
+            joints.update({f"{side}_hip_yaw": 0.0, f"{side}_hip_roll": roll,
+                           f"{side}_hip_pitch": alpha - knee / 2.0, f"{side}_knee": knee})
+        q = np.concatenate([base, [0, 0, 0, 1], [joints[n] for n in robot.joint_names]])
+        com = pin.centerOfMass(robot.model, data, q)
+        target_com = plan.com_samples_in_world[0, 1:3]
+        base[:2] += target_com - com[:2]
+        base[2] += max(left[2], right[2]) - 0.01 + plan.com_height_m - com[2]
+    return InitialState(base_position_in_world=base, base_yaw_rad=0.0, joint_positions_rad=joints)
+
+
+def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.6,
+                 on_tick: Callable[[object, object], None] | None = None) -> WalkResult:
+    """Run ``scenario`` closed loop until the plan ends (+ ``extra_time_s``) or a fall."""
+    robot = load_robot_model()
+    controller = WalkingController(robot, ControllerConfig())
+    backend = PyBulletBackend(scenario.terrain, gui=gui)
+    plan = scenario.plan
+    wall_start = time.perf_counter()
+    com_errors, solve_ms, tick_ms = [], [], []
+    fell, detail = False, ""
+    with backend:
+        observation = backend.reset(standing_posture(robot, plan))
+        controller.reset(plan, observation)
+        end_s = plan.end_time_s + extra_time_s + controller.config.stop_ticks * backend.time_step_s
+        safe_ticks = 0
+        while observation.time_s < end_s:
+            torques, diagnostics = controller.compute(observation)
+            if diagnostics.solver_status != "not_run":
+                solve_ms.append(diagnostics.qp_solve_time_s * 1e3)
+                tick_ms.append(diagnostics.tick_compute_time_s * 1e3)
+                com_errors.append(np.linalg.norm(diagnostics.com_position_error))
+            safe_ticks += int(diagnostics.safe_command_active and diagnostics.phase != "stop")
+            observation = backend.step(torques)
+            if on_tick is not None:
+                on_tick(observation, diagnostics)
+            verdict = detect_fall(observation)
+            if verdict.fell:
+                fell, detail = True, f"t={observation.time_s:.3f} s: {verdict.detail}"
+                controller.mark_fallen()
+                break
+    planned = [f.position_in_world for f in plan.footsteps[2:]]
+    landed = controller.touchdown_positions_in_world
+    foot_errors = [float(np.linalg.norm(a - b)) for a, b in zip(landed, planned)]
+    return WalkResult(
+        scenario=scenario.name,
+        steps_planned=plan.step_count,
+        steps_completed=controller.steps_completed,
+        fell=fell,
+        fall_detail=detail,
+        com_rms_m=float(np.sqrt(np.mean(np.square(com_errors)))) if com_errors else float("nan"),
+        foot_error_m=float(np.mean(foot_errors)) if foot_errors else float("nan"),
+        foot_error_max_m=float(np.max(foot_errors)) if foot_errors else float("nan"),
+        qp_p50_ms=float(np.percentile(solve_ms, 50)) if solve_ms else float("nan"),
+        qp_p99_ms=float(np.percentile(solve_ms, 99)) if solve_ms else float("nan"),
+        tick_p50_ms=float(np.percentile(tick_ms, 50)) if tick_ms else float("nan"),
+        tick_p99_ms=float(np.percentile(tick_ms, 99)) if tick_ms else float("nan"),
+        safe_command_ticks=safe_ticks,
+        sim_time_s=observation.time_s,
+        wall_time_s=time.perf_counter() - wall_start,
+    )
+
+
+def build_scenario(name: str) -> Scenario:
+    """The Scenario called ``name`` (one of SCENARIOS)."""
+    if name == "flat10":
+        return flat_scenario()
+    if name == "stairs4":
+        return stairs_scenario()
+    if name == "turns30":
+        return turns_scenario()
+    from ltl_locomotion.walk_env1 import env1_scenario  # noqa: PLC0415 (needs the planner)
+
+    return env1_scenario()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point ``ltl_walk``; returns 0 when the robot did not fall."""
+    parser = argparse.ArgumentParser(prog="ltl_walk", description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", choices=SCENARIOS)
+    parser.add_argument("--json", action="store_true", help="print a JSON summary as the last line")
+    parser.add_argument("--gui", action="store_true", help="open the PyBullet viewer")
+    args = parser.parse_args(argv)
+    result = run_scenario(build_scenario(args.scenario), gui=args.gui)
+    for key, value in asdict(result).items():
+        print(f"{key}: {value}")
+    if args.json:
+        print(json.dumps(asdict(result)))
+    return 1 if result.fell else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
