@@ -5,6 +5,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 from ltl_locomotion_msgs.msg import PlannerStatus
@@ -133,3 +134,49 @@ def test_bad_input_is_one_error_line_and_exit_2(bag, tmp_path, capsys, arguments
     lines = capsys.readouterr().err.strip().splitlines()
     assert code == 2
     assert len(lines) == 1 and lines[0].startswith(message.format(**values))
+
+
+def test_keyboard_steps_and_resumes_from_a_terminal_and_restores_it(bag):
+    import pty
+    import termios
+
+    path, _, digests = bag
+    env = _env(6)
+    master_fd, slave_fd = pty.openpty()
+    before = termios.tcgetattr(slave_fd)
+    subscriber = subprocess.Popen([PYTHON, "-c", SUBSCRIBER, "/joint_states", str(N_MESSAGES), "30"],
+                                  env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    replay = subprocess.Popen(
+        [PYTHON, "-m", "ltl_locomotion.bag.replay", str(path), "--topics", "/joint_states", "--start-paused",
+         "--wait-for-subscribers", "20"],
+        env=env, stdin=slave_fd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    )
+    try:
+        lines = []
+        for line in replay.stdout:
+            lines.append(line)
+            if "keys: space" in line:
+                break
+        assert any("keys: space" in line for line in lines), lines
+        while termios.tcgetattr(slave_fd)[3] & termios.ICANON:  # key mode is set after the banner
+            time.sleep(0.01)
+        time.sleep(0.5)  # paused: nothing may be published now
+        os.write(master_fd, b"\x1b[C")
+        time.sleep(0.3)
+        os.write(master_fd, b"\x1b[C")
+        time.sleep(0.3)
+        os.write(master_fd, b" ")
+        output, _ = replay.communicate(timeout=30)
+        received = json.loads(subscriber.communicate(timeout=60)[0])
+    finally:
+        replay.kill()
+        subscriber.kill()
+    assert replay.returncode == 0, output
+    assert output.count("stepped to /joint_states") == 2 and "playing" in output
+    assert [digest for digest, _ in received] == digests
+    # The two steps came one by one, 0.3 s apart, before the resumed stream.
+    assert (received[1][1] - received[0][1]) / 1e9 > 0.2
+    assert (received[2][1] - received[1][1]) / 1e9 > 0.2
+    assert termios.tcgetattr(slave_fd)[3] == before[3]
+    os.close(master_fd)
+    os.close(slave_fd)
