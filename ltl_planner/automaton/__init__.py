@@ -15,16 +15,23 @@ from ltl_planner.automaton.exceptions import (
     TranslationLimitError,
     UnsatisfiableFormulaError,
 )
-from ltl_planner.automaton.parser import MAX_FORMULA_LENGTH
-from ltl_planner.automaton.translate import MAX_EXPLORED_STATES, MAX_PROPOSITIONS, translate
+from ltl_planner.automaton.parser import MAX_FORMULA_LENGTH, MAX_NESTING_DEPTH
+from ltl_planner.automaton.translate import (
+    DEFAULT_TIMEOUT_S,
+    MAX_EXPLORED_STATES,
+    MAX_PROPOSITIONS,
+    translate,
+)
 
 __all__ = [
     "AutomatonError",
     "AutomatonUsageError",
+    "DEFAULT_TIMEOUT_S",
     "Dfa",
     "LtlSyntaxError",
     "MAX_EXPLORED_STATES",
     "MAX_FORMULA_LENGTH",
+    "MAX_NESTING_DEPTH",
     "MAX_PROPOSITIONS",
     "TranslationLimitError",
     "UnsatisfiableFormulaError",

@@ -14,9 +14,9 @@ operators             associativity  example
 ====================  =============  ==============
 
 The parser keeps explicit operand/operator stacks instead of recursing, so
-10,000 nested parentheses parse fine; the only limits are
+10,000 nested parentheses parse fine; the limits are
 :data:`MAX_FORMULA_LENGTH` characters (checked first, so a megabyte of input is
-rejected in constant time).
+rejected in constant time) and :data:`MAX_NESTING_DEPTH` nested operators.
 """
 
 from ltl_planner.automaton.exceptions import LtlSyntaxError
@@ -35,6 +35,12 @@ from ltl_planner.automaton.lexer import (
 
 MAX_FORMULA_LENGTH = 100_000
 """Longest accepted formula, in characters (robot tasks are a few dozen)."""
+
+MAX_NESTING_DEPTH = 1000
+"""Deepest operator nesting accepted, counted on the simplified formula
+(parentheses and flattened ``a & b & c`` chains do not count; ``!!a = a``,
+``F F a = F a`` and ``G G a = G a`` are folded first).  Bounds the work of the
+translation, whose cost grows with the temporal nesting."""
 
 # Binary operator -> (precedence, right associative).
 _BINARY = {
@@ -92,6 +98,23 @@ def _describe(token) -> str:
     return f"'{token.text}'"
 
 
+def _capital_hint(formula: str, token) -> str:
+    """Hint for a capitalised name such as ``Red``, which lexes as ``R`` then ``ed``."""
+    end = token.column - 1 + len(token.text)
+    if len(token.text) == 1 and token.text.isupper() and end < len(formula) \
+            and formula[end].isalnum():
+        word = token.text
+        while end < len(formula) and (formula[end].isalnum() or formula[end] == "_"):
+            word += formula[end]
+            end += 1
+        return (
+            f"'{word}' reads as the operator '{token.text}' followed by '{word[1:]}'; "
+            f"write propositions in lower case ({word.lower()}) or in double quotes "
+            f'("{word}")'
+        )
+    return ""
+
+
 def parse(formula: str, builder: FormulaBuilder) -> Node:
     """Parse ``formula`` (Spot syntax) into a node of ``builder``.
 
@@ -116,16 +139,26 @@ def parse(formula: str, builder: FormulaBuilder) -> Node:
     ops: list = []
     expect_operand = True
 
+    def check_depth(node: Node, entry: tuple) -> Node:
+        if node.depth > MAX_NESTING_DEPTH:
+            raise LtlSyntaxError(
+                f"operators nest deeper than the limit of {MAX_NESTING_DEPTH}",
+                formula,
+                entry[2],
+                "robot tasks nest a few operators; simplify the formula",
+            )
+        return node
+
     def reduce_unaries() -> None:
         while ops and ops[-1][0] == "u":
-            op = ops.pop()[1]
-            values.append(_apply_unary(builder, op, values.pop()))
+            entry = ops.pop()
+            values.append(check_depth(_apply_unary(builder, entry[1], values.pop()), entry))
 
     def reduce_binary() -> None:
-        op = ops.pop()[1]
+        entry = ops.pop()
         b = values.pop()
         a = values.pop()
-        values.append(_apply_binary(builder, op, a, b))
+        values.append(check_depth(_apply_binary(builder, entry[1], a, b), entry))
 
     for token in tokens:
         kind = token.kind
@@ -156,6 +189,7 @@ def parse(formula: str, builder: FormulaBuilder) -> Node:
                     f"found {_describe(token)}",
                     formula,
                     token.column,
+                    _capital_hint(formula, token),
                 )
         else:
             if kind == T_BINARY:
@@ -190,6 +224,7 @@ def parse(formula: str, builder: FormulaBuilder) -> Node:
                     f"expected a binary operator or ')', found {_describe(token)}",
                     formula,
                     token.column,
-                    "operands must be joined by an operator such as '&', '|', 'U' or '->'",
+                    _capital_hint(formula, token)
+                    or "operands must be joined by an operator such as '&', '|', 'U' or '->'",
                 )
     return values[0]

@@ -19,6 +19,8 @@ only weak atoms - this encodes the end-of-trace rules (X true, X[!] false,
 G/R/W true, F/U/M false).
 """
 
+import time
+
 from ltl_planner.automaton.exceptions import TranslationLimitError
 from ltl_planner.automaton.formula import (
     AND,
@@ -34,23 +36,28 @@ from ltl_planner.automaton.formula import (
 )
 from ltl_planner.automaton.normal_form import reachable_nodes
 
-MAX_CUBES = 20_000
+MAX_CUBES = 5_000
 """Largest number of cubes in one automaton state's normal form."""
 
 TRUE_STATE = frozenset([frozenset()])
 FALSE_STATE = frozenset()
 
 
-def _minimal(cubes, formula: str) -> frozenset:
-    """Antichain of the inclusion-minimal cubes (absorption: a | (a & b) = a)."""
-    if len(cubes) > MAX_CUBES:
+def _check_cube_count(count: int, formula: str) -> None:
+    # Checked before building a product, so the limit also bounds the time.
+    if count > MAX_CUBES:
         raise TranslationLimitError(
             formula,
             "cubes in one state's normal form",
-            len(cubes),
+            count,
             MAX_CUBES,
             "the formula's automaton is too large; simplify the task",
         )
+
+
+def _minimal(cubes, formula: str) -> frozenset:
+    """Antichain of the inclusion-minimal cubes (absorption: a | (a & b) = a)."""
+    _check_cube_count(len(cubes), formula)
     if len(cubes) <= 1:
         return frozenset(cubes)
     kept = []
@@ -66,8 +73,10 @@ def _minimal(cubes, formula: str) -> frozenset:
 class Progression:
     """Progression of one NNF formula over letters (bitmasks over ``propositions``)."""
 
-    def __init__(self, root: Node, propositions: tuple, formula: str):
+    def __init__(self, root: Node, propositions: tuple, formula: str, timeout_s: float):
         self._formula = formula
+        self._timeout_s = timeout_s
+        self._deadline = time.monotonic() + timeout_s
         self._bit = {name: i for i, name in enumerate(propositions)}
         self._nodes = reachable_nodes(root)
         self._support = {}
@@ -96,6 +105,7 @@ class Progression:
             return b
         if b is TRUE_STATE or b == TRUE_STATE:
             return a
+        _check_cube_count(len(a) * len(b), self._formula)
         return _minimal({x | y for x in a for y in b}, self._formula)
 
     def disj(self, a: frozenset, b: frozenset) -> frozenset:
@@ -141,6 +151,7 @@ class Progression:
         result = memo.get(key)
         if result is not None:
             return result
+        self.check_deadline()
         for d in self._descendants(node):
             k = (d.id, letter & support[d.id])
             if k in memo:
@@ -183,6 +194,17 @@ class Progression:
                 raise ValueError(f"progress_node: node kind {kind!r} is not in NNF")
             memo[k] = value
         return memo[key]
+
+    def check_deadline(self) -> None:
+        """Raise TranslationLimitError once the translation has run past timeout_s."""
+        if time.monotonic() > self._deadline:
+            raise TranslationLimitError(
+                self._formula,
+                "seconds of translation",
+                int(self._timeout_s),
+                int(self._timeout_s),
+                "simplify the task, or pass a larger timeout_s to translate()",
+            )
 
     def support(self, state: frozenset) -> int:
         """Bitmask of the propositions the state's next step depends on."""

@@ -15,17 +15,26 @@ MAX_EXPLORED_STATES = 20_000
 """Most automaton states explored before minimisation."""
 
 
-def translate(formula: str) -> Dfa:
+DEFAULT_TIMEOUT_S = 10.0
+"""Default bound on the translation time, in seconds."""
+
+
+def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
     """Translate an LTL formula (Spot syntax, finite-trace semantics) into its minimal DFA.
 
     This plays the role of Spot in paper Sec. II-C (Fig. 2 shows the result for
     eq. 5).  The trace is read from its first letter l(c(0)); the empty trace is
     not a model, so the initial state is never accepting.
 
+    Args:
+        formula: LTL text in Spot syntax (docs/automaton.md).
+        timeout_s: give up (TranslationLimitError) after this many seconds.
+
     Raises:
-        LtlSyntaxError: the text is not a valid formula (carries ``column``).
-        TranslationLimitError: more than MAX_PROPOSITIONS propositions, or the
-            automaton exceeds MAX_EXPLORED_STATES states.
+        LtlSyntaxError: the text is not a valid formula (carries ``column``), is
+            longer than MAX_FORMULA_LENGTH or nests deeper than MAX_NESTING_DEPTH.
+        TranslationLimitError: more than MAX_PROPOSITIONS propositions, the
+            automaton exceeds MAX_EXPLORED_STATES states, or timeout_s elapsed.
 
     An unsatisfiable formula is not an error here: the result has
     ``is_unsatisfiable`` set (call ``require_satisfiable()`` to raise instead).
@@ -44,7 +53,7 @@ def translate(formula: str) -> Dfa:
             "merge propositions (e.g. one 'obs' for all obstacles) or split the task",
         )
     nnf = to_nnf(root, builder)
-    prog = Progression(nnf, propositions, formula)
+    prog = Progression(nnf, propositions, formula, timeout_s)
     num_letters = 1 << len(propositions)
     letters = range(num_letters)
     states = [prog.initial]
@@ -55,6 +64,7 @@ def translate(formula: str) -> Dfa:
     while sid < len(states):
         state = states[sid]
         sid += 1
+        prog.check_deadline()
         accepting.append(prog.accepting(state))
         support = prog.support(state)
         successor_of_sub = {}
