@@ -1,0 +1,119 @@
+"""Dfa interface: stepping, masks, state classes, errors, renderings, guards, limits."""
+
+import re
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ltl_planner.automaton import (
+    MAX_PROPOSITIONS,
+    AutomatonError,
+    AutomatonUsageError,
+    TranslationLimitError,
+    UnsatisfiableFormulaError,
+    translate,
+)
+from ltl_planner.automaton.guards import cover, guard_text
+from ltl_planner.exceptions import LtlPlannerError
+
+EQ5 = "F red & F G yellow & G !green"
+
+
+def test_step_and_step_mask_agree_and_ignore_foreign_labels():
+    dfa = translate(EQ5)
+    bit = {p: 1 << i for i, p in enumerate(dfa.propositions)}
+    q = dfa.step(dfa.initial, ["red", "blue_region_not_in_formula"])
+    assert q == dfa.step_mask(dfa.initial, bit["red"]) == dfa.table[dfa.initial][bit["red"]]
+    assert dfa.mask_of({"red", "yellow", "other"}) == bit["red"] | bit["yellow"]
+    assert dfa.is_accepting(dfa.step(q, {"yellow"}))
+
+
+def test_string_labels_are_rejected_with_a_fix():
+    dfa = translate(EQ5)
+    with pytest.raises(AutomatonUsageError) as info:
+        dfa.step(0, "red")
+    assert info.value.value == "red"
+    assert "labels must be an iterable of proposition names, got the string 'red'; " \
+           "write ['red'] for a single proposition" in str(info.value)
+
+
+def test_unknown_state_is_rejected():
+    dfa = translate(EQ5)
+    with pytest.raises(AutomatonUsageError, match=r"state 7 is not a state of this automaton; "
+                                                  r"states are 0\.\.3"):
+        dfa.step(7, [])
+
+
+def test_unsatisfiable_formula_is_flagged_and_can_raise():
+    dfa = translate("F a & G !a")
+    assert dfa.is_unsatisfiable
+    assert dfa.num_states == 1 and dfa.level(0) is None and dfa.num_levels == 0
+    with pytest.raises(UnsatisfiableFormulaError) as info:
+        dfa.require_satisfiable()
+    assert info.value.formula == "F a & G !a"
+    assert "is unsatisfiable on finite traces: the initial automaton state is a sink" \
+        in str(info.value)
+    assert translate(EQ5).require_satisfiable().num_states == 4
+
+
+def test_exceptions_derive_from_the_package_base():
+    assert issubclass(AutomatonError, LtlPlannerError)
+    for cls in (AutomatonUsageError, TranslationLimitError, UnsatisfiableFormulaError):
+        assert issubclass(cls, AutomatonError)
+
+
+def test_too_many_propositions():
+    text = " | ".join(f"p{i}" for i in range(MAX_PROPOSITIONS + 1))
+    with pytest.raises(TranslationLimitError) as info:
+        translate(text)
+    assert info.value.value == MAX_PROPOSITIONS + 1
+    assert f"needs {MAX_PROPOSITIONS + 1} atomic propositions or more, above the limit of " \
+           f"{MAX_PROPOSITIONS}" in str(info.value)
+
+
+def test_timeout_is_a_limit_error():
+    with pytest.raises(TranslationLimitError, match="seconds of translation"):
+        translate(" U ".join(["a", "b"] * 400), timeout_s=0.01)
+
+
+def test_constants():
+    true, false = translate("true"), translate("false")
+    assert true.accepts([set()]) and not true.is_unsatisfiable
+    assert false.is_unsatisfiable
+    assert true.propositions == () and true.table[0] == (1,)
+
+
+def test_hoa_is_well_formed():
+    dfa = translate("((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs")
+    hoa = dfa.to_hoa()
+    body = hoa.split("--BODY--\n")[1].split("--END--")[0]
+    states = re.findall(r"^State: (\d+)", body, flags=re.M)
+    assert states == [str(q) for q in range(dfa.num_states)]
+    assert f"States: {dfa.num_states}\n" in hoa and "Start: 0\n" in hoa
+    edges = re.findall(r"^\[([^\]]+)\] (\d+)$", body, flags=re.M)
+    assert len(edges) == len(dfa.edges())
+    assert all(re.fullmatch(r"t|!?\d(&!?\d)*( \| !?\d(&!?\d)*)*", g) for g, _ in edges)
+
+
+def test_dot_escapes_quoted_names():
+    dot = translate('F "a\\b"').to_dot()
+    assert '[label="\\"a\\\\b\\""]' in dot
+
+
+@settings(max_examples=200, derandomize=True, deadline=None)
+@given(st.integers(1, 5).flatmap(
+    lambda n: st.tuples(st.just(n), st.frozensets(st.integers(0, (1 << n) - 1)))))
+def test_guard_cover_is_exact(case):
+    n, masks = case
+    cubes = cover(masks, n)
+    covered = {m for m in range(1 << n) if any(m & care == value for value, care in cubes)}
+    assert covered == set(masks)
+
+
+def test_guard_text():
+    props = ("green", "red", "yellow")
+    assert guard_text(range(8), props) == "true"
+    assert guard_text([], props) == "false"
+    assert guard_text([1, 3, 5, 7], props) == "green"
+    assert guard_text([2], props) == "!green & red & !yellow"
