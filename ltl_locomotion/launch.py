@@ -117,6 +117,10 @@ def _child_environment() -> dict:
     environment = dict(os.environ)
     # Children write into pipes; unbuffered output keeps their lines in step with each other.
     environment["PYTHONUNBUFFERED"] = "1"
+    # One BLAS/OpenMP thread per process: with several numeric processes on few cores, spinning
+    # BLAS worker threads starve the 1 kHz lockstep (measured: ~150 ms ticks without this).
+    for variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        environment.setdefault(variable, "1")
     return environment
 
 

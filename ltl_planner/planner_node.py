@@ -41,7 +41,7 @@ class PlannerNode(Node):
         super().__init__("planner_node")
         self.declare_parameter("environment", "env1")
         self.declare_parameter("scenario", "scn1")
-        self.declare_parameter("heuristic", "levels")
+        self.declare_parameter("heuristic", "levelset")
         self.declare_parameter("timeout_s", 60.0)
         self.declare_parameter("max_task_chars", 65536)
         self.declare_parameter("worker_memory_limit_mb", 2048)

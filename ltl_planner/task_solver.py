@@ -26,12 +26,13 @@ class TaskSolver:
         heuristic: A* heuristic name (paper Sec. V).
     """
 
-    def __init__(self, environment_path: str, scenario: str, heuristic: str):
+    def __init__(self, environment_path: str, scenario: str, heuristic: str, timeout_s: float = 60.0):
         from ltl_planner.environment.environment import Environment
 
         self.environment = Environment.from_yaml(environment_path)
         self.scenario = scenario
         self.heuristic = heuristic
+        self.timeout_s = timeout_s
 
     def solve(self, job_id: int, task: str) -> PlanOutcome:
         """Answer one task (never raises for a bad task: the answer says what is wrong)."""
@@ -66,7 +67,8 @@ class TaskSolver:
         from ltl_planner.planner import plan
 
         try:
-            result = plan(self.environment, task, scenario=self.scenario, heuristic=self.heuristic)
+            result = plan(self.environment, dfa, scenario=self.scenario, heuristic=self.heuristic,
+                          timeout_s=self.timeout_s)
         except LtlPlannerError as error:
             return answer(FAILED, f"planner error: {error}", automaton_states=dfa.num_states)
         outcome = outcome_from_planner_result(job_id, task, result)

@@ -20,7 +20,7 @@ import time
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PointStamped
+from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -31,13 +31,15 @@ from std_msgs.msg import Header
 
 from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor
 from ltl_locomotion.take_loop_node import TakeLoop
-from ltl_locomotion_msgs.msg import SimDiagnostics
+from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, SimDiagnostics
 
 WORLD_FRAME_ID = "world"
 BASE_FRAME_ID = "base"
 # The lockstep topics: reliable, keep last, so no tick's message is dropped between two processes.
 LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EXIT_CONTROLLER_SILENT = 3
+FEET = ("left_foot", "right_foot")
 
 
 def _stamp(stamp_ns: int) -> Time:
@@ -66,7 +68,7 @@ class SimNode(Node):
     """Publishers, the effort subscription and the lockstep loop around a SimBackend."""
 
     def __init__(self, backend_factory):
-        """``backend_factory(environment_name_or_path, gui) -> (SimBackend, InitialState)``."""
+        """``backend_factory(environment_name_or_path, gui) -> SimBackend``."""
         super().__init__("sim_node")
         self.declare_parameter("environment", "env1")
         self.declare_parameter("gui", False)
@@ -79,7 +81,7 @@ class SimNode(Node):
         self._startup_timeout_s = float(parameter("startup_timeout_s"))
         self._diagnostics_period = max(1, int(parameter("diagnostics_period_ticks")))
         self._max_ticks = int(parameter("max_ticks"))
-        self._backend, self._initial_state = backend_factory(str(parameter("environment")), bool(parameter("gui")))
+        self._backend = backend_factory(str(parameter("environment")), bool(parameter("gui")))
         self._time_step_s = float(self._backend.time_step_s)
         self._lockstep = Lockstep(
             LockstepConfig(
@@ -98,6 +100,16 @@ class SimNode(Node):
             JointState, "/controller/effort", lambda _message: None, LOCKSTEP_QOS
         )
         self._take_loop = TakeLoop(self, [self._effort_subscription])
+        self._contact_publishers = {
+            foot: self.create_publisher(WrenchStamped, f"/sim/contacts/{foot}", LOCKSTEP_QOS) for foot in FEET
+        }
+        noop = lambda _message: None  # noqa: E731 (read by the take loop only)
+        self._footsteps_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", noop, LATCHED_QOS)
+        self._com_subscription = self.create_subscription(ComTrajectory, "/plan/com_trajectory", noop, LATCHED_QOS)
+        self._plan_loop = TakeLoop(self, [self._footsteps_subscription, self._com_subscription])
+        self._contact_messages = {foot: WrenchStamped() for foot in FEET}
+        for foot, message in self._contact_messages.items():
+            message.header.frame_id = WORLD_FRAME_ID
         self._torques_nm = {}
         self._fell = False
         self._fall_detail = ""
@@ -141,6 +153,14 @@ class SimNode(Node):
         twist.linear.x, twist.linear.y, twist.linear.z = (float(v) for v in linear_in_base)
         twist.angular.x, twist.angular.y, twist.angular.z = (float(v) for v in angular_in_base)
         self._odom_publisher.publish(odom)
+        for foot, contact in observation.foot_contacts.items():
+            message = self._contact_messages.get(foot)
+            if message is None:
+                continue
+            message.header.stamp = stamp
+            force = contact.force_in_world if contact.in_contact else (0.0, 0.0, 0.0)
+            message.wrench.force.x, message.wrench.force.y, message.wrench.force.z = (float(v) for v in force)
+            self._contact_publishers[foot].publish(message)
         com = self._com_message
         com.header.stamp = stamp
         com.point.x, com.point.y, com.point.z = (float(v) for v in observation.com_position_in_world)
@@ -162,6 +182,36 @@ class SimNode(Node):
             self._take_loop.wait(remaining_s)
         return False
 
+    def _wait_for_first_plan(self):
+        """Block (simulation time stands still) until a plan arrives; return the standing InitialState.
+
+        The robot is reset once, standing on the plan's initial contacts; later plans are the
+        controller's business: nothing is moved during a run.
+        """
+        from ltl_locomotion.plan_conversion import PlanConversionError, walking_plan_from_messages
+        from ltl_locomotion.walk import standing_posture
+        from qp_controller.robot_model import load_robot_model
+
+        self.get_logger().info("waiting for a plan on /plan/footsteps and /plan/com_trajectory")
+        footsteps = com = None
+        while not self.stop_requested.is_set():
+            self._plan_loop.wait(0.1)
+            for subscription, message in self._plan_loop.take_all():
+                if subscription is self._footsteps_subscription:
+                    footsteps = message
+                else:
+                    com = message
+            if footsteps is None or com is None or footsteps.header.stamp != com.header.stamp:
+                continue
+            try:
+                plan = walking_plan_from_messages(footsteps, com)
+            except PlanConversionError as error:
+                self.get_logger().error(f"ignoring the plan for {footsteps.task!r}: {error}")
+                footsteps = com = None
+                continue
+            return standing_posture(load_robot_model(), plan)
+        return None
+
     def _publish_diagnostics(self, detail: str = "") -> None:
         self._diagnostics_publisher.publish(
             SimDiagnostics(
@@ -178,9 +228,12 @@ class SimNode(Node):
         """Reset, wait for the controller, then step in lockstep until stopped; return the exit code."""
         from sim_bridge.fall_detection import detect_fall
 
-        observation = self._backend.reset(self._initial_state)
+        initial_state = self._wait_for_first_plan()
+        if initial_state is None:
+            return 0
+        observation = self._backend.reset(initial_state)
         self._publish_state(observation)
-        self.get_logger().info("reset done; waiting for the controller's first command")
+        self.get_logger().info("reset standing on the plan's initial contacts; waiting for the controller's first command")
         # The first command may take long (the controller builds its model); republish tick 0 so a
         # controller that subscribes late still gets it.
         deadline = time.perf_counter() + self._startup_timeout_s
@@ -232,21 +285,26 @@ class SimNode(Node):
 
 
 def build_pybullet_backend(environment: str, gui: bool):
-    """The PyBullet backend on the environment's terrain, and the stop-state initial pose.
-
-    Needs from sim_bridge: ``terrain.terrain_from_environment(Environment) -> TerrainDescription``
-    and ``initial_state.initial_state_for(Environment) -> InitialState`` (the robot standing at the
-    environment's start pose).
-    """
+    """The PyBullet backend on the environment's terrain and obstacles."""
     from ltl_locomotion.config_paths import resolve_environment
     from ltl_planner.environment.environment import Environment
-    from sim_bridge.initial_state import initial_state_for
     from sim_bridge.pybullet_backend import PyBulletBackend
-    from sim_bridge.terrain import terrain_from_environment
 
     world = Environment.from_yaml(resolve_environment(environment))
-    backend = PyBulletBackend(terrain=terrain_from_environment(world), gui=gui)
-    return backend, initial_state_for(world)
+    return PyBulletBackend(terrain=_terrain_of(world), gui=gui)
+
+
+def _terrain_of(world):
+    import sim_bridge.terrain as terrain
+
+    if hasattr(terrain, "terrain_from_environment"):
+        return terrain.terrain_from_environment(world)
+    # Until sim_bridge ships its adapter: the planner's boxes map one to one.
+    boxes = tuple(
+        terrain.TerrainBox(tuple(box.centre_in_world), tuple(box.half_extents_m), float(box.yaw_rad), float(box.pitch_rad))
+        for box in [*world.terrain_boxes(), *world.obstacle_boxes()]
+    )
+    return terrain.TerrainDescription(boxes=boxes)
 
 
 def main(args=None) -> int:

@@ -14,6 +14,14 @@ keyframe_values:
   switch_height: [0.63, 0.65, 0.68]
 terrain:
   ground: {height: 0.0, action: gd}
+  # Out of the way in the far corners: present only because the keyframe rules of scn1/scn2 name
+  # every environment action (gd, st, ul, ll).
+  levels:
+    - {name: upper, action: ul, height: 0.30, box: {min: [3.9, 0.0], max: [4.5, 0.6]}}
+    - {name: lower, action: ll, height: -0.15, box: {min: [0.0, 0.0], max: [0.6, 0.4]}}
+  stairs:
+    - {name: step_up, start: [3.3, 0.3], direction: "+x", count: 1, rise: 0.15, run: 0.6, width: 0.6,
+       base_height: 0.0, action: st, approach: 0.3}
 regions:
   - {prop: red, colour: red, box: {min: [1.4, 0.9], max: [2.2, 2.1]}}
   - {prop: yellow, colour: gold, box: {min: [2.9, 0.9], max: [3.9, 2.1]}}

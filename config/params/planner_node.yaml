@@ -6,7 +6,7 @@ planner_node:
     # Keyframe selection scenario of paper Sec. VI (scn1: the rules of Example 3).
     scenario: scn1
     # A* heuristic (paper Sec. V: automaton level sets).
-    heuristic: levels
+    heuristic: levelset
     # Wall-clock bound of one planning request [s]; past it the task is answered `failed`.
     timeout_s: 60.0
     # Longer tasks are rejected at once, without reaching the parser [characters].

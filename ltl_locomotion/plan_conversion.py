@@ -1,0 +1,111 @@
+"""/plan/footsteps + /plan/com_trajectory (the planner's p_0 .. p_K and c(t)) -> the controller's WalkingPlan.
+
+Pure; shared by sim_node (the robot is reset standing on the plan's initial contacts) and
+controller_node (which tracks the plan), so both read the same plan the same way.
+
+Planner side (ltl_locomotion_msgs): footsteps[k] is the stance foot p_k of step k, active over
+[start_time_s, end_time_s] = [t_k, t_{k+1}] (paper eq. (1)); the planner's contacts lie on the CoM line,
+so each foot is placed half ``step_width_m`` to its own side of p_k (the robot starts at rest
+with both feet beside p_0).
+Controller side (qp_controller.plan.WalkingPlan): footsteps[0] and [1] are the initial contacts
+(the other foot, then p_0), footsteps[1].touchdown_time_s ends an initial double support of
+``initial_double_support_s``; footsteps[k + 1] = p_k touches down at that offset + t_k.
+The planned CoM samples are shifted by the same offset, and a straight segment from the point
+between the feet to the first planned sample is prepended for the double support.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ltl_locomotion.exceptions import LtlLocomotionError
+
+LEFT = 0
+RIGHT = 1
+_FOOT_NAMES = {LEFT: "left_foot", RIGHT: "right_foot"}
+# The foot sphere centre stands this high above the terrain (the URDF's foot radius) [m].
+FOOT_RADIUS_M = 0.01
+
+
+class PlanConversionError(LtlLocomotionError):
+    """The planner's messages cannot become a WalkingPlan; names the field and the fix."""
+
+
+@dataclass(frozen=True)
+class ConversionSettings:
+    """step_width_m: lateral distance between the feet at the start [m];
+    initial_double_support_s: time on both feet before the first step [s]."""
+
+    step_width_m: float = 0.2
+    initial_double_support_s: float = 0.5
+
+
+def walking_plan_from_messages(footstep_plan, com_trajectory, settings: ConversionSettings = ConversionSettings()):
+    """WalkingPlan for ``footstep_plan`` (FootstepPlan) and ``com_trajectory`` (ComTrajectory).
+
+    Raises:
+        PlanConversionError: fewer than two footsteps, feet that do not alternate, no CoM samples,
+            or messages of different tasks.
+    """
+    from qp_controller.exceptions import PlanError
+    from qp_controller.plan import Footstep, WalkingPlan
+
+    steps = list(footstep_plan.footsteps)
+    if footstep_plan.task != com_trajectory.task:
+        raise PlanConversionError(
+            f"/plan/footsteps is for task {footstep_plan.task!r} but /plan/com_trajectory for "
+            f"{com_trajectory.task!r}; fix: wait for the pair the planner publishes together"
+        )
+    if len(steps) < 2:
+        raise PlanConversionError(
+            f"the footstep plan has {len(steps)} footsteps; a walk needs p_0 and at least one step"
+        )
+    if len(com_trajectory.samples) < 2:
+        raise PlanConversionError(
+            f"the CoM trajectory has {len(com_trajectory.samples)} samples; it needs at least 2"
+        )
+    offset_s = settings.initial_double_support_s
+    first = steps[0]
+    other_foot = RIGHT if first.foot == LEFT else LEFT
+    walking_steps = [
+        Footstep(_FOOT_NAMES[other_foot], _foot_position(first, other_foot, settings), float(first.heading_rad), 0.0),
+        Footstep(_FOOT_NAMES[int(first.foot)], _foot_position(first, int(first.foot), settings),
+                 float(first.heading_rad), offset_s),
+    ]
+    for step in steps[1:]:
+        walking_steps.append(
+            Footstep(_FOOT_NAMES[int(step.foot)], _foot_position(step, int(step.foot), settings),
+                     float(step.heading_rad), offset_s + float(step.start_time_s))
+        )
+    rows = np.array([
+        [s.time_s + offset_s, s.position.x, s.position.y, s.position.z, s.velocity.x, s.velocity.y, s.velocity.z]
+        for s in com_trajectory.samples
+    ])
+    between_feet = 0.5 * (walking_steps[0].position_in_world + walking_steps[1].position_in_world)
+    start = np.array([between_feet[0], between_feet[1], rows[0, 3]])
+    lead_in_times = np.arange(0.0, offset_s, max(com_trajectory.sample_period_s, 1e-3))
+    lead_in = [
+        [t, *(start + (rows[0, 1:4] - start) * (t / offset_s)), *((rows[0, 1:4] - start) / offset_s)]
+        for t in lead_in_times
+    ]
+    samples = np.vstack([np.array(lead_in).reshape(-1, 7), rows])
+    # LIP height: CoM above the stance contact of each sample's step, the nominal value of the plan.
+    stance_z = np.array([steps[min(int(s.step_index), len(steps) - 1)].position.z for s in com_trajectory.samples])
+    com_height_m = float(np.median(rows[:, 3] - stance_z))
+    try:
+        return WalkingPlan(tuple(walking_steps), samples, com_height_m=com_height_m)
+    except PlanError as error:
+        raise PlanConversionError(f"the planner's footsteps are not a walk the controller can track: {error}") from error
+
+
+def _foot_position(step, foot: int, settings: ConversionSettings) -> np.ndarray:
+    """Sphere-centre target of ``foot`` for the planner's contact point p_k.
+
+    The planner's biped is a point-footed model whose contacts lie on the CoM line; the robot's
+    feet sit under its hips, so each foot goes half the step width to its own side of p_k, across
+    the heading psi_k, and one foot radius up (the controller targets sphere centres).
+    """
+    side = 1.0 if foot == LEFT else -1.0
+    left_unit = np.array([-np.sin(step.heading_rad), np.cos(step.heading_rad), 0.0])
+    contact = np.array([step.position.x, step.position.y, step.position.z])
+    return contact + side * 0.5 * settings.step_width_m * left_unit + np.array([0.0, 0.0, FOOT_RADIUS_M])

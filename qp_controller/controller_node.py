@@ -1,0 +1,252 @@
+"""``controller_node``: the QP walking controller of eq. (15) as a ROS node, in lockstep with sim_node.
+
+Per tick k it takes /joint_states, /sim/odom, /sim/com and the two foot contact wrenches
+(/sim/contacts/left_foot, /sim/contacts/right_foot) stamped k, runs WalkingController.compute, and
+publishes /controller/effort (sensor_msgs/JointState with efforts [N m]; header.stamp = tick k,
+the tick it answers) and /controller/diagnostics (ltl_locomotion_msgs/ControllerDiagnostics).
+The plan comes from /plan/footsteps + /plan/com_trajectory (latched); the controller answers no
+tick before it has one, so the simulator holds the robot at its reset until then (simulation
+time does not advance), and it starts walking from its stop state.
+
+A WaitSet + take loop (ltl_locomotion.take_loop_node) is the only reader: at 1 kHz the
+executor's per-message overhead would eat the tick.
+"""
+
+import sys
+import threading
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import PointStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
+
+from ltl_locomotion.take_loop_node import TakeLoop
+from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan
+
+LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+WAIT_TIMEOUT_S = 0.1
+FEET = ("left_foot", "right_foot")
+# A foot touches the ground when its contact wrench carries more than this normal force [N].
+CONTACT_FORCE_THRESHOLD_N = 1e-6
+
+
+def _stamp_ns(header) -> int:
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+
+def _rotation_from_quaternion(x: float, y: float, z: float, w: float) -> np.ndarray:
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def observation_from_messages(joint_state: JointState, odometry: Odometry, contacts: dict, com_position=None):
+    """sim_bridge Observation from the tick's messages (twist in ``base``, as sim_node publishes it).
+
+    Foot positions are not transported (NaN); the controller reads only the contact flags.
+    """
+    from sim_bridge.observation import BaseState, FootContact, Observation
+
+    pose = odometry.pose.pose
+    world_R_base = _rotation_from_quaternion(pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w)
+    world_T_base = np.eye(4)
+    world_T_base[:3, :3] = world_R_base
+    world_T_base[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
+    twist = odometry.twist.twist
+    linear_in_world = world_R_base @ np.array([twist.linear.x, twist.linear.y, twist.linear.z])
+    angular_in_world = world_R_base @ np.array([twist.angular.x, twist.angular.y, twist.angular.z])
+    foot_contacts = {}
+    for foot in FEET:
+        wrench = contacts[foot].wrench
+        force = np.array([wrench.force.x, wrench.force.y, wrench.force.z])
+        foot_contacts[foot] = FootContact(
+            in_contact=bool(force[2] > CONTACT_FORCE_THRESHOLD_N), force_in_world=force,
+            position_in_world=np.full(3, np.nan),
+        )
+    stamp_ns = _stamp_ns(joint_state.header)
+    return Observation(
+        time_s=stamp_ns * 1e-9,
+        tick=stamp_ns // 1_000_000,
+        base=BaseState(world_T_base, linear_in_world, angular_in_world),
+        joint_positions_rad=dict(zip(joint_state.name, joint_state.position)),
+        joint_velocities_rad_s=dict(zip(joint_state.name, joint_state.velocity)),
+        com_position_in_world=np.array([np.nan] * 3) if com_position is None else np.asarray(com_position, dtype=float),
+        com_velocity_in_world=np.full(3, np.nan),
+        foot_contacts=foot_contacts,
+    )
+
+
+class ControllerNode(Node):
+    """Take loop around a WalkingController."""
+
+    def __init__(self, controller_factory):
+        """``controller_factory() -> WalkingController``."""
+        super().__init__("controller_node")
+        self.declare_parameter("diagnostics_stride", 1)
+        self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
+        self._controller = controller_factory()
+        self._effort_publisher = self.create_publisher(JointState, "/controller/effort", LOCKSTEP_QOS)
+        self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics", LOCKSTEP_QOS)
+        noop = lambda _message: None  # noqa: E731 (the take loop reads; no callback ever runs)
+        self._joint_subscription = self.create_subscription(JointState, "/joint_states", noop, LOCKSTEP_QOS)
+        self._odom_subscription = self.create_subscription(Odometry, "/sim/odom", noop, LOCKSTEP_QOS)
+        self._com_position_subscription = self.create_subscription(PointStamped, "/sim/com", noop, LOCKSTEP_QOS)
+        self._contact_subscriptions = {
+            foot: self.create_subscription(WrenchStamped, f"/sim/contacts/{foot}", noop, LOCKSTEP_QOS) for foot in FEET
+        }
+        self._footsteps_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", noop, LATCHED_QOS)
+        self._com_subscription = self.create_subscription(ComTrajectory, "/plan/com_trajectory", noop, LATCHED_QOS)
+        self._take_loop = TakeLoop(self, [
+            self._joint_subscription, self._odom_subscription, self._com_position_subscription,
+            *self._contact_subscriptions.values(),
+            self._footsteps_subscription, self._com_subscription,
+        ])
+        self._latest = {}
+        self._footsteps_message = None
+        self._com_message = None
+        self._pending_plan = None
+        self._has_plan = False
+        self._last_answered_ns = -1
+        self._ticks_answered = 0
+        self._effort_message = JointState()
+        self.stop_requested = threading.Event()
+
+    def _take(self) -> None:
+        for subscription, message in self._take_loop.take_all():
+            if subscription is self._footsteps_subscription:
+                self._footsteps_message = message
+                self._try_plan()
+            elif subscription is self._com_subscription:
+                self._com_message = message
+                self._try_plan()
+            else:
+                self._latest[subscription] = message
+
+    def _try_plan(self) -> None:
+        from ltl_locomotion.plan_conversion import PlanConversionError, walking_plan_from_messages
+
+        footsteps, com = self._footsteps_message, self._com_message
+        if footsteps is None or com is None or footsteps.header.stamp != com.header.stamp:
+            return
+        try:
+            self._pending_plan = walking_plan_from_messages(footsteps, com)
+        except PlanConversionError as error:
+            self.get_logger().error(f"ignoring the plan for {footsteps.task!r}: {error}")
+            return
+        self.get_logger().info(f"plan for {footsteps.task!r}: {self._pending_plan.step_count} steps")
+
+    def _tick_ready(self):
+        """The tick's messages when all four carry the same, new stamp; else None."""
+        joint_state = self._latest.get(self._joint_subscription)
+        if joint_state is None:
+            return None
+        stamp_ns = _stamp_ns(joint_state.header)
+        if stamp_ns <= self._last_answered_ns:
+            return None
+        odometry = self._latest.get(self._odom_subscription)
+        com = self._latest.get(self._com_position_subscription)
+        contacts = {foot: self._latest.get(sub) for foot, sub in self._contact_subscriptions.items()}
+        parts = [odometry, com, *contacts.values()]
+        if any(part is None or _stamp_ns(part.header) != stamp_ns for part in parts):
+            return None
+        return joint_state, odometry, com, contacts
+
+    def _answer(self, joint_state, odometry, com, contacts) -> None:
+        observation = observation_from_messages(
+            joint_state, odometry, contacts, (com.point.x, com.point.y, com.point.z)
+        )
+        if self._pending_plan is not None and (not self._has_plan or self._controller.phase in ("stop", "done")):
+            # A plan starts from the stop state; a plan arriving mid-walk waits for the end of the walk.
+            self._controller.reset(self._pending_plan, observation)
+            self._pending_plan = None
+            self._has_plan = True
+        if not self._has_plan:
+            return
+        torques, diagnostics = self._controller.compute(observation)
+        effort = self._effort_message
+        effort.header = joint_state.header
+        effort.name = list(torques)
+        effort.effort = [float(torques[name]) for name in effort.name]
+        self._effort_publisher.publish(effort)
+        self._last_answered_ns = _stamp_ns(joint_state.header)
+        self._ticks_answered += 1
+        if self._ticks_answered % self._diagnostics_stride == 0:
+            self._diagnostics_publisher.publish(_diagnostics_message(diagnostics, joint_state.header))
+
+    def run(self) -> None:
+        """Answer ticks until stopped."""
+        while not self.stop_requested.is_set() and rclpy.ok():
+            self._take_loop.wait(WAIT_TIMEOUT_S)
+            self._take()
+            ready = self._tick_ready()
+            if ready is not None:
+                self._answer(*ready)
+
+
+def _vector3(values):
+    from geometry_msgs.msg import Vector3
+
+    x, y, z = (float(v) for v in values)
+    return Vector3(x=x, y=y, z=z)
+
+
+def _diagnostics_message(diagnostics, header) -> ControllerDiagnostics:
+    """ROS message of qp_controller.diagnostics.ControllerDiagnostics, stamped with the tick."""
+    return ControllerDiagnostics(
+        header=Header(stamp=header.stamp, frame_id="world"),
+        qp_solve_time_s=float(diagnostics.qp_solve_time_s),
+        tick_compute_time_s=float(diagnostics.tick_compute_time_s),
+        qp_iterations=int(diagnostics.qp_iterations),
+        solver_status=str(diagnostics.solver_status),
+        safe_command_active=bool(diagnostics.safe_command_active),
+        safe_command_count=int(diagnostics.safe_command_count),
+        com_position_error=_vector3(diagnostics.com_position_error),
+        com_velocity_error=_vector3(diagnostics.com_velocity_error),
+        swing_foot_error_m=float(diagnostics.swing_foot_error_m),
+        foot_placement_error_m=float(diagnostics.foot_placement_error_m),
+        step_index=int(diagnostics.step_index),
+        phase=str(diagnostics.phase),
+    )
+
+
+def build_walking_controller():
+    """The WalkingController of qp_controller on the project's URDF."""
+    from qp_controller.robot_model import load_robot_model
+    from qp_controller.walking_controller import ControllerConfig, WalkingController
+
+    return WalkingController(load_robot_model(), ControllerConfig())
+
+
+def main(args=None) -> int:
+    """Run the controller node until SIGINT/SIGTERM."""
+    from ltl_locomotion.stop_signals import install_stop_handlers
+    from qp_controller.exceptions import QpControllerError
+
+    stop_requested = install_stop_handlers()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        try:
+            node = ControllerNode(build_walking_controller)
+        except QpControllerError as error:
+            print(f"controller_node: cannot start: {error}", file=sys.stderr)
+            return 2
+        node.stop_requested = stop_requested
+        try:
+            node.run()
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
