@@ -48,6 +48,7 @@ setup(
             "controller_node = qp_controller.controller_node:main",
             "sim_node = sim_bridge.sim_node:main",
             "ltl_record = ltl_locomotion.bag.record:main",
+            "ltl_foxglove_bridge = ltl_locomotion.bag.foxglove_bridge:main",
             # tools
             "ltl_launch = ltl_locomotion.launch:main",
             "ltl_replay = ltl_locomotion.bag.replay:main",
