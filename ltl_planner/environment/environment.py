@@ -146,14 +146,27 @@ class Environment:
             hit |= obstacle.box.inflated(clearance).contains(x, y)
         return hit
 
+    def point_in_collision(self, x: float, y: float) -> bool:
+        """in_collision for one point, in plain Python."""
+        c = self.robot.clearance_m
+        b = self.bounds
+        if not (b.min_xy[0] + c <= x <= b.max_xy[0] - c and b.min_xy[1] + c <= y <= b.max_xy[1] - c):
+            return True
+        for obstacle in self.obstacles:
+            o = obstacle.box
+            if o.min_xy[0] - c <= x <= o.max_xy[0] + c and o.min_xy[1] - c <= y <= o.max_xy[1] + c:
+                return True
+        return False
+
     def foot_placement_ok(self, x: float, y: float) -> bool:
         """A foot may stand at (x, y): collision free and on one flat-or-ramp patch (no tread edge)."""
-        if bool(self.in_collision(x, y)):
+        if self.point_in_collision(x, y):
             return False
         m = self.robot.foot_edge_margin_m
-        around = self.height_at(np.array([x, x + m, x - m, x, x]), np.array([y, y, y, y + m, y - m]))
+        h = self.terrain.height_scalar
+        around = (h(x, y), h(x + m, y), h(x - m, y), h(x, y + m), h(x, y - m))
         # A ramp changes height by slope * 2m across the probe; a tread edge by a whole rise.
-        return float(np.ptp(around)) <= MAX_FOOT_SLOPE * 2.0 * m
+        return max(around) - min(around) <= MAX_FOOT_SLOPE * 2.0 * m
 
     def start_heading_unit(self) -> tuple:
         return (math.cos(self.start.heading_rad), math.sin(self.start.heading_rad))

@@ -137,6 +137,30 @@ class Terrain:
     stairs: tuple
     ramps: tuple
 
+    def _compiled(self) -> list:
+        """Pieces as plain tuples, highest precedence first, for the scalar lookups of the search."""
+        compiled = self.__dict__.get("_compiled_pieces")
+        if compiled is None:
+            compiled = []
+            for ramp in reversed(self.ramps):
+                b = ramp.footprint
+                compiled.append((b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1], None, ramp))
+            for stairs in reversed(self.stairs):
+                for b, tread_height in reversed(stairs.treads()):
+                    compiled.append((b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1], tread_height, None))
+            for level in reversed(self.levels):
+                b = level.box
+                compiled.append((b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1], level.height_m, None))
+            object.__setattr__(self, "_compiled_pieces", compiled)
+        return compiled
+
+    def height_scalar(self, x: float, y: float) -> float:
+        """height_at for one point, in plain Python (the search calls this per footstep)."""
+        for x0, y0, x1, y1, height, ramp in self._compiled():
+            if x0 <= x <= x1 and y0 <= y <= y1:
+                return height if ramp is None else float(ramp.height(x, y))
+        return self.ground_height_m
+
     def height_at(self, x, y) -> np.ndarray:
         """Walking-surface height [m] at world (x, y); vectorised over arrays."""
         x = np.asarray(x, dtype=float)
@@ -154,14 +178,16 @@ class Terrain:
     def level_action_at(self, x: float, y: float) -> str:
         """The level action (e.g. ll/gd/ul) at (x, y); on stairs and ramps the level nearest in height."""
         for piece in (*self.stairs, *self.ramps):
-            if bool(piece.footprint.contains(x, y)):
-                z = float(self.height_at(x, y))
+            x0, y0, x1, y1 = self._footprint_tuple(piece)
+            if x0 <= x <= x1 and y0 <= y <= y1:
+                z = self.height_scalar(x, y)
                 candidates = [(abs(level.height_m - z), level.action) for level in self.levels]
                 candidates.append((abs(self.ground_height_m - z), self.ground_action))
                 return min(candidates)[1]
         action = self.ground_action
         for level in self.levels:
-            if bool(level.box.contains(x, y)):
+            b = level.box
+            if b.min_xy[0] <= x <= b.max_xy[0] and b.min_xy[1] <= y <= b.max_xy[1]:
                 action = level.action
         return action
 
@@ -173,9 +199,20 @@ class Terrain:
         """
         actions = {self.level_action_at(x, y)}
         for piece in (*self.stairs, *self.ramps):
-            if float(piece.footprint.distance(x, y)) <= piece.approach_m:
+            x0, y0, x1, y1 = self._footprint_tuple(piece)
+            dx = max(x0 - x, 0.0, x - x1)
+            dy = max(y0 - y, 0.0, y - y1)
+            if dx * dx + dy * dy <= piece.approach_m ** 2:
                 actions.add(piece.action)
         return frozenset(actions)
+
+    def _footprint_tuple(self, piece) -> tuple:
+        cache = self.__dict__.setdefault("_footprint_cache", {})
+        key = id(piece)
+        if key not in cache:
+            b = piece.footprint
+            cache[key] = (b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1])
+        return cache[key]
 
     @property
     def action_names(self) -> frozenset:

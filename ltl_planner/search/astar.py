@@ -1,0 +1,75 @@
+"""A* / uniform-cost search over the successors of Alg. 1 (paper Sec. V)."""
+
+import heapq
+import itertools
+import time
+from dataclasses import dataclass
+
+
+@dataclass
+class SearchOutcome:
+    """What the search loop found. ``goal`` is the accepting node or None."""
+
+    status: str  # "succeeded" | "infeasible" | "timeout" | "budget" | "cancelled"
+    goal: object
+    expanded_nodes: int
+    generated_nodes: int
+    reason: str = ""
+
+
+def astar(start, generator, heuristic, lattice=None, timeout_s=None, max_expansions=None,
+          should_stop=None, check_every: int = 128) -> SearchOutcome:
+    """Best-first search on f = g + h; goal test on expansion so the first goal popped is optimal.
+
+    ``heuristic(node) -> float`` (inf prunes the node), ``lattice`` a Lattice or None for no
+    duplicate detection (a tree search, as in the paper-faithful baseline). Ties on f prefer the
+    larger g (deeper nodes), then insertion order.
+    """
+    started = time.perf_counter()
+    counter = itertools.count()
+    h0 = heuristic(start)
+    if h0 == float("inf"):
+        return SearchOutcome("infeasible", None, 0, 1, "the start state cannot reach acceptance")
+    open_heap = [(h0, -start.g, next(counter), start)]
+    best_g = {}
+    closed = set()
+    if lattice is not None:
+        best_g[_key(lattice, start)] = start.g
+    runner = generator.runner
+    expanded = 0
+    generated = 1
+    while open_heap:
+        _, _, _, node = heapq.heappop(open_heap)
+        if lattice is not None:
+            key = _key(lattice, node)
+            if key in closed:
+                continue
+            closed.add(key)
+        if runner.accepting[node.q]:
+            return SearchOutcome("succeeded", node, expanded, generated)
+        expanded += 1
+        if expanded % check_every == 0:
+            if should_stop is not None and should_stop():
+                return SearchOutcome("cancelled", None, expanded, generated, "cancelled by the caller")
+            if timeout_s is not None and time.perf_counter() - started > timeout_s:
+                return SearchOutcome("timeout", None, expanded, generated, f"no plan within {timeout_s} s")
+        if max_expansions is not None and expanded > max_expansions:
+            return SearchOutcome("budget", None, expanded - 1, generated,
+                                 f"node budget of {max_expansions} expansions exhausted")
+        for child in generator.expand(node):
+            if lattice is not None:
+                key = _key(lattice, child)
+                if key in closed or best_g.get(key, float("inf")) <= child.g:
+                    continue
+                best_g[key] = child.g
+            h = heuristic(child)
+            if h == float("inf"):
+                continue
+            generated += 1
+            heapq.heappush(open_heap, (child.g + h, -child.g, next(counter), child))
+    return SearchOutcome("infeasible", None, expanded, generated,
+                         "search space exhausted: no sequence of motion primitives satisfies the task")
+
+
+def _key(lattice, node):
+    return lattice.key(node.q, node.x, node.y, node.heading, node.v0, node.z0)

@@ -1,0 +1,26 @@
+"""Duplicate detection lattice over (q, p_k, psi_k, CoM state) (paper Sec. V, our addition).
+
+Two search states fall in one lattice cell when they share the automaton state, the keyframe
+values of the CoM state at t_k (apex speed and height: exact, they are discrete), the stance foot
+rounded to ``position_m`` in x and y, and the heading rounded to ``heading_rad``. The first state
+to be expanded in a cell stands for all of them; successors are always generated from its exact
+continuous state, so every plan stays exactly feasible, and the only approximation is possible
+sub-optimality (measured in docs/planner.md against ``position_m`` -> 0).
+"""
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Lattice:
+    """Cell sizes of the duplicate-detection lattice."""
+
+    position_m: float = 0.25
+    heading_rad: float = 0.3
+
+    def key(self, q: int, x: float, y: float, heading_rad: float, v0_mps: float, z0_m: float) -> tuple:
+        wrapped = math.remainder(heading_rad, 2.0 * math.pi)
+        return (q, round(x / self.position_m), round(y / self.position_m),
+                round(wrapped / self.heading_rad) % max(1, round(2 * math.pi / self.heading_rad)),
+                v0_mps, z0_m)
