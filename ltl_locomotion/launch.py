@@ -85,7 +85,8 @@ def build_graph(options: argparse.Namespace) -> list:
         specs.append(
             ProcessSpec(
                 name="recorder",
-                argv=(sys.executable, "-m", RECORDER_MODULE, "--output", options.record),
+                argv=(sys.executable, "-m", RECORDER_MODULE, "--output", options.record, "--ros-args",
+                      "-r", "__node:=recorder", "-p", "use_sim_time:=true"),
                 stop_last=True,
                 environment=child_environment,
             )
@@ -94,7 +95,7 @@ def build_graph(options: argparse.Namespace) -> list:
         specs.append(
             ProcessSpec(
                 name="foxglove_bridge",
-                argv=(sys.executable, "-m", FOXGLOVE_MODULE),
+                argv=(sys.executable, "-m", FOXGLOVE_MODULE, "--ros-args", "-r", "__node:=foxglove_bridge"),
                 required=False,
                 environment=child_environment,
             )
@@ -134,6 +135,8 @@ def parse_arguments(argv: list | None) -> argparse.Namespace:
     parser.add_argument("--until-done", action="store_true", help="exit when the task is satisfied or fails")
     parser.add_argument("--timeout", type=float, default=0.0, metavar="SIM_SECONDS",
                         help="with --until-done: fail after this much simulation time (0: none)")
+    parser.add_argument("--plan-timeout", type=float, default=120.0, metavar="WALL_SECONDS",
+                        help="with --until-done: fail when no plan has succeeded after this wall time")
     parser.add_argument("--foxglove", action="store_true", help="serve the graph on ws://127.0.0.1:8765")
     parser.add_argument("--nodes", default=None, help="debugging: start only these nodes, comma-separated")
     parser.add_argument("--sigint-timeout", type=float, default=5.0, help="seconds between SIGINT and SIGTERM")
@@ -160,6 +163,7 @@ def main(argv: list | None = None) -> int:
     signal.signal(signal.SIGTERM, _on_signal)
 
     supervisor = Supervisor(specs)
+    started_at = time.monotonic()
     supervisor.start()
     watcher = _start_watcher(options) if (options.task is not None or options.until_done) else None
     exit_code = EXIT_SUCCESS
@@ -171,7 +175,8 @@ def main(argv: list | None = None) -> int:
                 exit_code = death.exit_code if death.exit_code > 0 else EXIT_FAILURE
                 break
             if watcher is not None and options.until_done:
-                outcome = decide(watcher.node.observation(), options.timeout)
+                outcome = decide(watcher.node.observation(), options.timeout,
+                                 plan_wait_s=time.monotonic() - started_at, plan_timeout_s=options.plan_timeout)
                 if outcome is not None:
                     print(outcome.summary, flush=True)
                     exit_code = outcome.exit_code

@@ -10,6 +10,7 @@ from ltl_locomotion_msgs.msg import ControllerDiagnostics, FootstepPlan, Planner
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
+PLANNER_NODE_NAME = "planner_node"
 STATUS_QOS = QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
@@ -40,8 +41,14 @@ class LaunchWatchNode(Node):
         with self._lock:
             return RunObservation(**vars(self._observation))
 
+    def _planner_subscribed(self) -> bool:
+        # Not just any subscriber: the recorder subscribes to /task too, and earlier.
+        return any(
+            info.node_name == PLANNER_NODE_NAME for info in self.get_subscriptions_info_by_topic("/task")
+        )
+
     def _send_initial_task(self) -> None:
-        if self._task_sent or self._task_publisher.get_subscription_count() == 0:
+        if self._task_sent or not self._planner_subscribed():
             return
         self._task_publisher.publish(String(data=self._initial_task))
         self._task_sent = True

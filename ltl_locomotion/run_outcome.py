@@ -51,8 +51,14 @@ class RunObservation:
     notes: list = field(default_factory=list)
 
 
-def decide(observation: RunObservation, timeout_sim_s: float) -> RunOutcome | None:
-    """Return how the run ends now, or None while it goes on."""
+def decide(
+    observation: RunObservation, timeout_sim_s: float, plan_wait_s: float = 0.0, plan_timeout_s: float = 0.0
+) -> RunOutcome | None:
+    """Return how the run ends now, or None while it goes on.
+
+    ``plan_wait_s``: wall time since the launch [s]; past ``plan_timeout_s`` (when > 0) without a
+    plan the run fails, since simulation time does not advance before the first plan.
+    """
     if observation.verdict == "satisfied":
         return RunOutcome(EXIT_SUCCESS, _summary("SATISFIED", observation))
     if observation.verdict == "violated":
@@ -63,6 +69,10 @@ def decide(observation: RunObservation, timeout_sim_s: float) -> RunOutcome | No
         return RunOutcome(
             EXIT_FAILURE,
             _summary(f"PLANNER {observation.planner_state.upper()} ({observation.planner_detail})", observation),
+        )
+    if plan_timeout_s > 0.0 and plan_wait_s > plan_timeout_s and observation.planner_state != "succeeded":
+        return RunOutcome(
+            EXIT_FAILURE, _summary(f"NO PLAN after {plan_timeout_s:g} s of wall time", observation)
         )
     if timeout_sim_s > 0.0 and observation.sim_time_s >= timeout_sim_s:
         return RunOutcome(EXIT_FAILURE, _summary(f"TIMEOUT after {timeout_sim_s:g} s of simulation", observation))

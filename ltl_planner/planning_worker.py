@@ -98,6 +98,9 @@ class PlanningProcess:
             stdout=subprocess.PIPE,
             stderr=None,
             bufsize=0,
+            # Own session: a Ctrl-C or launcher SIGINT to the node's group must not reach a worker
+            # still importing; the node kills it, and it exits on EOF if the node dies.
+            start_new_session=True,
         )
         self._reader = threading.Thread(target=self._read_outcomes, name="planning-worker-reader", daemon=True)
         self._reader.start()

@@ -1,0 +1,204 @@
+"""``ltl_report BAG [--out DIR] [--env ENV]``: offline analysis of a recorded run, no ROS graph needed.
+
+Prints one JSON summary (task, plan status, steps walked, fell, task satisfied on the recorded
+CoM trace, tracking errors, QP timing percentiles, real-time factor) and writes PNG plots into
+DIR (default: next to the bag, ``<bag stem>_report/``): top view of the planned vs the actual CoM
+path, tracking errors over time, automaton state over time.
+
+"Task satisfied on the recorded CoM trace" is recomputed here: the task automaton reads the labels
+of every recorded /sim/com sample (ltl_planner.monitor.TaskMonitor, step boundaries from the
+recorded /controller/diagnostics), independently of the live task monitor, whose last verdict is
+reported beside it.
+"""
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ltl_locomotion.exceptions import BagContentError, LtlLocomotionError
+
+REPORT_TOPICS = (
+    "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/sim/com", "/sim/diagnostics",
+    "/controller/diagnostics", "/task/progress", "/clock",
+)
+
+
+def _stamp_s(header) -> float:
+    return header.stamp.sec + 1e-9 * header.stamp.nanosec
+
+
+@dataclass
+class RunRecord:
+    """The parts of a bag the report uses, as arrays (times: simulation time [s])."""
+
+    statuses: list = field(default_factory=list)
+    footsteps: object = None
+    com_plan: object = None
+    com_time_s: list = field(default_factory=list)
+    com_position_in_world: list = field(default_factory=list)
+    sim_diagnostics: list = field(default_factory=list)
+    controller: list = field(default_factory=list)
+    progress: list = field(default_factory=list)
+    clock_sim_s: list = field(default_factory=list)
+    clock_log_s: list = field(default_factory=list)
+
+
+def read_run(bag_path: str) -> RunRecord:
+    """Stream the bag once and keep what the report needs."""
+    from ltl_locomotion.bag.reader import iter_messages
+
+    record = RunRecord()
+    for topic, _type_name, log_time_ns, message in iter_messages(bag_path, REPORT_TOPICS):
+        if topic == "/sim/com":
+            record.com_time_s.append(_stamp_s(message.header))
+            record.com_position_in_world.append((message.point.x, message.point.y, message.point.z))
+        elif topic == "/controller/diagnostics":
+            record.controller.append(message)
+        elif topic == "/clock":
+            record.clock_sim_s.append(message.clock.sec + 1e-9 * message.clock.nanosec)
+            record.clock_log_s.append(log_time_ns * 1e-9)
+        elif topic == "/planner/status":
+            record.statuses.append(message)
+        elif topic == "/plan/footsteps":
+            record.footsteps = message
+        elif topic == "/plan/com_trajectory":
+            record.com_plan = message
+        elif topic == "/sim/diagnostics":
+            record.sim_diagnostics.append(message)
+        elif topic == "/task/progress":
+            record.progress.append(message)
+    return record
+
+
+def _percentiles_ms(values_s: list) -> dict:
+    if not values_s:
+        return {}
+    values = np.asarray(values_s) * 1e3
+    return {name: round(float(np.percentile(values, q)), 4) for name, q in
+            (("p50_ms", 50), ("p90_ms", 90), ("p99_ms", 99), ("max_ms", 100))}
+
+
+def _steps_walked(controller: list) -> int:
+    # A step is walked when the controller's step index moves on (a touchdown).
+    indices = [message.step_index for message in controller if message.phase not in ("stop",)]
+    return int(sum(1 for a, b in zip(indices, indices[1:]) if b > a))
+
+
+def offline_verdict(record: RunRecord, environment) -> tuple:
+    """(verdict, automaton states over time) of the task on the recorded CoM trace."""
+    from ltl_planner.automaton import translate
+    from ltl_planner.monitor import TaskMonitor
+
+    task = record.footsteps.task
+    monitor = TaskMonitor(translate(task), lambda c: environment.label(float(c[0]), float(c[1]), float(c[2])))
+    # Step boundaries: simulation times at which the controller's step index changed.
+    boundaries = []
+    previous = None
+    for message in record.controller:
+        if previous is not None and (message.step_index != previous or message.phase == "done"):
+            boundaries.append(_stamp_s(message.header))
+        previous = message.step_index
+    boundaries = np.asarray(boundaries)
+    states = []
+    next_boundary = 0
+    for time_s, position in zip(record.com_time_s, record.com_position_in_world):
+        state = monitor.read_sample(position)
+        while next_boundary < len(boundaries) and boundaries[next_boundary] <= time_s:
+            state = monitor.step_boundary()
+            next_boundary += 1
+        states.append(state.automaton_state)
+    return monitor.state().verdict, states
+
+
+def summarise(record: RunRecord, bag_path: str, environment=None, offline=None) -> dict:
+    """The JSON summary of one run."""
+    if not record.statuses and record.footsteps is None:
+        raise BagContentError(bag_path, "/planner/status or /plan/footsteps message")
+    final_status = next((s for s in reversed(record.statuses) if s.state != "planning"), None)
+    status = final_status or (record.statuses[-1] if record.statuses else None)
+    fall = next((d for d in record.sim_diagnostics if d.fell), None)
+    position_errors = [float(np.linalg.norm([m.com_position_error.x, m.com_position_error.y, m.com_position_error.z]))
+                       for m in record.controller if m.phase not in ("stop",)]
+    placement_errors = [m.foot_placement_error_m for m in record.controller if m.foot_placement_error_m > 0.0]
+    rtf_wall = float("nan")
+    if len(record.clock_sim_s) > 1 and record.clock_log_s[-1] > record.clock_log_s[0]:
+        rtf_wall = (record.clock_sim_s[-1] - record.clock_sim_s[0]) / (record.clock_log_s[-1] - record.clock_log_s[0])
+    summary = {
+        "bag": str(bag_path),
+        "task": status.task if status is not None else record.footsteps.task,
+        "plan_status": status.state if status is not None else "",
+        "plan_detail": status.detail if status is not None else "",
+        "plan_cost": status.cost if status is not None else None,
+        "planning_time_s": status.planning_time_s if status is not None else None,
+        "steps_planned": len(record.footsteps.footsteps) - 1 if record.footsteps is not None else 0,
+        "steps_walked": _steps_walked(record.controller),
+        "fell": fall is not None,
+        "fall_detail": fall.detail if fall is not None else "",
+        "sim_time_s": record.com_time_s[-1] if record.com_time_s else 0.0,
+        "monitor_verdict_live": record.progress[-1].verdict if record.progress else "",
+        "task_satisfied_on_recorded_com": None if offline is None else offline == "satisfied",
+        "task_verdict_on_recorded_com": offline,
+        "com_tracking_error_m": {
+            "rms": float(np.sqrt(np.mean(np.square(position_errors)))) if position_errors else None,
+            "max": float(np.max(position_errors)) if position_errors else None,
+        },
+        "foot_placement_error_m": {
+            "mean": float(np.mean(placement_errors)) if placement_errors else None,
+            "max": float(np.max(placement_errors)) if placement_errors else None,
+        },
+        "qp_solve_time": _percentiles_ms([m.qp_solve_time_s for m in record.controller if m.solver_status != "not_run"]),
+        "tick_compute_time": _percentiles_ms([m.tick_compute_time_s for m in record.controller if m.solver_status != "not_run"]),
+        "safe_command_ticks": max((m.safe_command_count for m in record.controller), default=0),
+        "missed_commands": max((d.missed_commands for d in record.sim_diagnostics), default=0),
+        "real_time_factor": rtf_wall,
+        "com_samples": len(record.com_time_s),
+        "controller_messages": len(record.controller),
+    }
+    return summary
+
+
+def parse_arguments(argv) -> argparse.Namespace:
+    """Parse the command line."""
+    parser = argparse.ArgumentParser(prog="ltl_report", description=__doc__.split("\n\n")[0])
+    parser.add_argument("bag", help="MCAP bag written by ltl_launch --record")
+    parser.add_argument("--out", default=None, help="folder for the PNG plots (default: <bag stem>_report/)")
+    parser.add_argument("--env", default=None,
+                        help="environment of the run, for the offline task check (default: the environment named "
+                             "in the plan's /viz/environment is not recorded, so give it; without it the check is skipped)")
+    return parser.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    """Print the JSON summary and write the plots; 0 on success, 2 on an unreadable bag."""
+    options = parse_arguments(argv)
+    from ltl_locomotion.bag.exceptions import BagError
+
+    try:
+        record = read_run(options.bag)
+        environment = None
+        offline = None
+        states = []
+        if options.env and record.footsteps is not None:
+            from ltl_locomotion.config_paths import resolve_environment
+            from ltl_planner.environment.environment import Environment
+
+            environment = Environment.from_yaml(resolve_environment(options.env))
+            offline, states = offline_verdict(record, environment)
+        summary = summarise(record, options.bag, environment, offline)
+    except (BagError, LtlLocomotionError) as error:
+        print(f"ltl_report: {error}", file=sys.stderr)
+        return 2
+    out_dir = Path(options.out) if options.out else Path(options.bag).with_name(Path(options.bag).stem + "_report")
+    from ltl_locomotion.report_plots import write_plots
+
+    summary["plots"] = [str(path) for path in write_plots(record, states, out_dir)]
+    print(json.dumps(summary, indent=2, default=float))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
