@@ -6,6 +6,7 @@ LOCAL_WORLD_ALIGNED (world axes, foot origin) and the drift J̇q̇ is the *class
 of the frame, which is what a point-contact no-slip constraint needs.
 """
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -77,41 +78,48 @@ def state_from_observation(robot: RobotModel, observation: Observation) -> Robot
 
 
 def compute_model_terms(robot: RobotModel, data: pin.Data, state: RobotState) -> ModelTerms:
-    """Evaluate the rigid-body terms of eq. (15) at ``state`` (writes into ``data``)."""
+    """Evaluate the rigid-body terms of eq. (15b-15e) at ``state`` (writes into ``data``).
+
+    One ``computeAllTerms`` pass gives M, the bias forces, the CoM and its Jacobian, the joint
+    Jacobians and the joint accelerations at q̈ = 0 (its forward pass leaves exactly those in
+    ``data.a``). The drifts J̇q̇ are read from that pass: the classical frame acceleration of each
+    foot, and the CoM acceleration from the stored kinematics (KinematicLevel.ACCELERATION), so
+    the kinematics are not run a second time. Same numbers as compute_model_terms_reference.
+    """
     model = robot.model
     q, v = state.q, state.v
     pin.computeAllTerms(model, data, q, v)
-    mass_matrix = np.array(data.M)
-    mass_matrix = np.triu(mass_matrix) + np.triu(mass_matrix, 1).T
-    bias = np.array(data.nle)
-    com_jacobian = np.array(data.Jcom)
-    zero = np.zeros(model.nv)
-    # Drifts J̇q̇: kinematics at zero acceleration, then classical frame accelerations.
-    pin.forwardKinematics(model, data, q, v, zero)
     pin.updateFramePlacements(model, data)
+    pin.centerOfMass(model, data, pin.KinematicLevel.ACCELERATION, False)
+    mass_matrix = np.array(data.M)
+    # computeAllTerms (crba) fills the upper triangle; mirror it (a no-op where already full).
+    lower = _lower_triangle_indices(model.nv)
+    mass_matrix[lower] = mass_matrix.T[lower]
     feet_p, feet_v, feet_j, feet_a = {}, {}, {}, {}
+    frame = pin.LOCAL_WORLD_ALIGNED
     for foot, frame_id in robot.foot_frame_ids.items():
-        feet_p[foot] = np.array(data.oMf[frame_id].translation)
-        feet_v[foot] = np.array(pin.getFrameVelocity(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED).linear)
-        feet_a[foot] = np.array(
-            pin.getFrameClassicalAcceleration(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED).linear
-        )
-        feet_j[foot] = np.array(pin.getFrameJacobian(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED)[:3])
-    pin.centerOfMass(model, data, q, v, zero)
-    terms = ModelTerms(
+        feet_p[foot] = data.oMf[frame_id].translation.copy()
+        feet_v[foot] = pin.getFrameVelocity(model, data, frame_id, frame).linear
+        feet_a[foot] = pin.getFrameClassicalAcceleration(model, data, frame_id, frame).linear
+        feet_j[foot] = pin.getFrameJacobian(model, data, frame_id, frame)[:3]
+    return ModelTerms(
         mass_matrix=mass_matrix,
-        bias_forces=bias,
-        com_in_world=np.array(data.com[0]),
-        com_velocity_in_world=np.array(data.vcom[0]),
-        com_jacobian=com_jacobian,
-        com_drift=np.array(data.acom[0]),
+        bias_forces=data.nle.copy(),
+        com_in_world=data.com[0].copy(),
+        com_velocity_in_world=data.vcom[0].copy(),
+        com_jacobian=data.Jcom.copy(),
+        com_drift=data.acom[0].copy(),
         foot_positions_in_world=feet_p,
         foot_velocities_in_world=feet_v,
         foot_jacobians=feet_j,
         foot_drifts=feet_a,
-        world_R_base=np.array(data.oMi[1].rotation),
+        world_R_base=data.oMi[1].rotation.copy(),
         base_angular_velocity_in_base=v[3:6].copy(),
         joint_positions_rad=q[7:].copy(),
         joint_velocities_rad_s=v[6:].copy(),
     )
-    return terms
+
+
+@functools.cache
+def _lower_triangle_indices(size: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.tril_indices(size, -1)
