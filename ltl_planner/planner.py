@@ -121,7 +121,8 @@ def build_problem(env, formula, scenario="scn1", sample_period_s: float = 0.02,
         raise UnknownPropositionError(unknown, env.propositions, env.name)
     rules = scenario if isinstance(scenario, KeyframeRules) else KeyframeRules.from_yaml(
         resolve(scenario, "keyframe_rules"))
-    rules.check_actions(env.terrain.action_names)
+    # eq. (6) names are always known; a flat world simply never makes st, ll or ul true.
+    rules.check_actions(env.terrain.action_names | {"st", "ll", "gd", "ul"})
     library = PrimitiveLibrary(sample_period_s)
     runner = AutomatonRunner(dfa)
     generator = SuccessorGenerator(env, rules, library, runner, dfa.propositions, R_MATRIX, G_MATRIX)
