@@ -54,8 +54,6 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
         )
     nnf = to_nnf(root, builder)
     prog = Progression(nnf, propositions, formula, timeout_s)
-    num_letters = 1 << len(propositions)
-    letters = range(num_letters)
     states = [prog.initial]
     index = {prog.initial: 0}
     rows = []
@@ -66,12 +64,9 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
         sid += 1
         prog.check_deadline()
         accepting.append(prog.accepting(state))
-        support = prog.support(state)
-        successor_of_sub = {}
-        sub = support
-        while True:
-            nxt = prog.successor(state, sub)
-            t = index.get(nxt)
+        row = []
+        for successor in prog.successors(state):
+            t = index.get(successor)
             if t is None:
                 t = len(states)
                 if t >= MAX_EXPLORED_STATES:
@@ -82,15 +77,9 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
                         MAX_EXPLORED_STATES,
                         "simplify the task or split it into several goals",
                     )
-                index[nxt] = t
-                states.append(nxt)
-            successor_of_sub[sub] = t
-            if sub == 0:
-                break
-            sub = (sub - 1) & support
-        if support == 0:
-            rows.append([successor_of_sub[0]] * num_letters)
-        else:
-            rows.append([successor_of_sub[letter & support] for letter in letters])
+                index[successor] = t
+                states.append(successor)
+            row.append(t)
+        rows.append(row)
     table, final, initial = minimize(rows, accepting, 0)
     return Dfa(formula, propositions, table, final, initial)

@@ -1,0 +1,199 @@
+"""A small reduced ordered BDD package, the canonical state representation of the translation.
+
+Nodes are integers: 0 is false, 1 is true, and node u >= 2 tests variable
+``var[u]`` (smaller index = nearer the root) with children ``low[u]`` (the
+variable is false) and ``high[u]``.  A unique table makes the representation
+canonical: two Boolean functions are equal iff their node ids are equal,
+which is what lets the DFA exploration recognise a revisited state with one
+dict lookup (paper Sec. II-C needs a *deterministic* automaton; equal
+obligations must be one state).
+
+All operations are iterative (explicit stacks), so a BDD whose paths test a
+thousand variables - as a formula nesting a thousand operators gives - does
+not hit Python's recursion limit.  Results are memoised for the lifetime of
+the manager, which is one translation.
+"""
+
+import time
+
+from ltl_planner.automaton.exceptions import TranslationLimitError
+
+FALSE = 0
+TRUE = 1
+_TERMINAL_VAR = 1 << 30  # below every real variable in the order
+
+MAX_BDD_NODES = 2_000_000
+"""Most BDD nodes one translation may create (about 200 MB of Python objects)."""
+
+# How many ITE steps run between two clock reads: reading the clock every
+# step would cost more than the step itself.
+_DEADLINE_STRIDE = 4096
+
+
+class BddManager:
+    """Unique table and operation caches for BDDs over variables 0, 1, 2, ...
+
+    Args:
+        formula: the LTL text, only for the messages of limit errors.
+        deadline: ``time.monotonic()`` value after which operations raise.
+        timeout_s: the timeout that ``deadline`` came from (for the message).
+    """
+
+    def __init__(self, formula: str, deadline: float, timeout_s: float):
+        self.var = [_TERMINAL_VAR, _TERMINAL_VAR]
+        self.low = [FALSE, TRUE]
+        self.high = [FALSE, TRUE]
+        self._unique: dict = {}
+        self._ite_cache: dict = {}
+        self._formula = formula
+        self._deadline = deadline
+        self._timeout_s = timeout_s
+        self._steps = 0
+
+    @property
+    def num_nodes(self) -> int:
+        """Nodes created so far, terminals included."""
+        return len(self.var)
+
+    def check_deadline(self) -> None:
+        """Raise TranslationLimitError once the translation has run past its timeout."""
+        if time.monotonic() > self._deadline:
+            raise TranslationLimitError(
+                self._formula,
+                "seconds of translation",
+                int(self._timeout_s),
+                int(self._timeout_s),
+                "simplify the task, or pass a larger timeout_s to translate()",
+            )
+
+    def node(self, v: int, low: int, high: int) -> int:
+        """The unique node testing variable ``v`` (reduced: equal children collapse)."""
+        if low == high:
+            return low
+        key = (v, low, high)
+        u = self._unique.get(key)
+        if u is None:
+            u = len(self.var)
+            if u >= MAX_BDD_NODES:
+                raise TranslationLimitError(
+                    self._formula,
+                    "BDD nodes",
+                    u + 1,
+                    MAX_BDD_NODES,
+                    "the formula's automaton is too large; simplify the task",
+                )
+            self.var.append(v)
+            self.low.append(low)
+            self.high.append(high)
+            self._unique[key] = u
+        return u
+
+    def variable(self, v: int, positive: bool = True) -> int:
+        """The function "variable v" (or its negation)."""
+        return self.node(v, FALSE, TRUE) if positive else self.node(v, TRUE, FALSE)
+
+    def _terminal_case(self, f: int, g: int, h: int):
+        # Standard ITE shortcuts; None when a real Shannon expansion is needed.
+        if f == TRUE or g == h:
+            return g
+        if f == FALSE:
+            return h
+        if g == TRUE and h == FALSE:
+            return f
+        return self._ite_cache.get((f, g, h))
+
+    def ite(self, f: int, g: int, h: int) -> int:
+        """If-then-else ``(f & g) | (!f & h)`` (Bryant's apply), without recursion."""
+        quick = self._terminal_case(f, g, h)
+        if quick is not None:
+            return quick
+        var, low, high = self.var, self.low, self.high
+        cache = self._ite_cache
+        root = (f, g, h)
+        stack = [root]
+        while stack:
+            key = stack[-1]
+            if key in cache:
+                stack.pop()
+                continue
+            f, g, h = key
+            v = min(var[f], var[g], var[h])
+            f0, f1 = (low[f], high[f]) if var[f] == v else (f, f)
+            g0, g1 = (low[g], high[g]) if var[g] == v else (g, g)
+            h0, h1 = (low[h], high[h]) if var[h] == v else (h, h)
+            r0 = self._terminal_case(f0, g0, h0)
+            r1 = self._terminal_case(f1, g1, h1)
+            if r0 is None or r1 is None:
+                if r0 is None:
+                    stack.append((f0, g0, h0))
+                if r1 is None:
+                    stack.append((f1, g1, h1))
+                continue
+            stack.pop()
+            cache[key] = self.node(v, r0, r1)
+            self._steps += 1
+            if self._steps % _DEADLINE_STRIDE == 0:
+                self.check_deadline()
+        return cache[root]
+
+    def conj(self, f: int, g: int) -> int:
+        """``f & g``."""
+        return self.ite(f, g, FALSE)
+
+    def disj(self, f: int, g: int) -> int:
+        """``f | g``."""
+        return self.ite(f, TRUE, g)
+
+    def compose(self, u: int, substitution: list, cache: dict) -> int:
+        """Replace every variable v of ``u`` by the BDD ``substitution[v]`` at once.
+
+        ``cache`` maps already composed nodes to their results; the caller keeps
+        one per substitution, so subfunctions shared between the states of the
+        automaton are composed only once per translation.
+        """
+        if u <= TRUE:
+            return u
+        result = cache.get(u)
+        if result is not None:
+            return result
+        var, low, high = self.var, self.low, self.high
+        stack = [u]
+        while stack:
+            w = stack[-1]
+            if w in cache:
+                stack.pop()
+                continue
+            lo, hi = low[w], high[w]
+            r0 = lo if lo <= TRUE else cache.get(lo)
+            r1 = hi if hi <= TRUE else cache.get(hi)
+            if r0 is None or r1 is None:
+                if r0 is None:
+                    stack.append(lo)
+                if r1 is None:
+                    stack.append(hi)
+                continue
+            stack.pop()
+            cache[w] = self.ite(substitution[var[w]], r1, r0)
+        return cache[u]
+
+    def evaluate(self, u: int, value_of_var) -> bool:
+        """Truth value of ``u`` under the assignment ``value_of_var(v) -> bool``."""
+        var, low, high = self.var, self.low, self.high
+        while u > TRUE:
+            u = high[u] if value_of_var(var[u]) else low[u]
+        return u == TRUE
+
+    def cofactor_table(self, u: int, num_top_vars: int) -> list:
+        """``[cofactor of u for letter m]`` for all m < 2**num_top_vars.
+
+        Variables ``0 .. num_top_vars - 1`` must come first in the order; bit i
+        of m is the value of variable i.  The result's entries are BDDs over the
+        remaining variables (the automaton's successor states).
+        """
+        var, low, high = self.var, self.low, self.high
+        row = [u]
+        for v in range(num_top_vars):
+            los = [low[w] if var[w] == v else w for w in row]
+            his = [high[w] if var[w] == v else w for w in row]
+            row = los + his  # index j + 2**v * b, so bit v of the index is b
+        return row
