@@ -1,0 +1,138 @@
+"""Table I of the paper, re-measured: ``python -m ltl_planner.bench`` (writes bench/table1.md, .json).
+
+For each environment x scenario x task it runs this planner (lattice duplicate detection,
+heuristic "levelset"), then, in the same process, the paper-faithful baseline (nearest-set
+heuristic, no duplicate detection, a node budget) on feasible cases, and the uniform-cost search
+on the same lattice for env1 so that the cost can be compared with the optimum.
+"""
+
+import argparse
+import json
+import math
+import platform
+import time
+from pathlib import Path
+
+from ltl_planner.environment import Environment
+from ltl_planner.planner import plan
+from ltl_planner.tasks import load_tasks
+from ltl_planner.config_files import resolve
+
+# Table I of the paper: (cost, expanded nodes, planning time [s]); None = infeasible / not given.
+PAPER = {
+    ("env1", "scn1", "phi1"): (53.86, 32569, 0.17), ("env1", "scn1", "phi2"): (93.71, 194790, 1.2),
+    ("env1", "scn2", "phi1"): (53.17, 55488, 0.99), ("env1", "scn2", "phi2"): (89.69, 246239, 3.38),
+    ("env2", "scn1", "phi1"): (44.578, 24184, 0.12), ("env2", "scn1", "phi2"): (math.inf, 403601, None),
+    ("env2", "scn2", "phi1"): (43.091, 13592, 0.36), ("env2", "scn2", "phi2"): (math.inf, 3849118, None),
+    ("env3", "scn1", "phi1"): (186.3, 2185502, 19.6), ("env3", "scn1", "phi2"): (235.801, 3354012, 35.1),
+    ("env3", "scn2", "phi1"): (182.3, 2398659, 42.1), ("env3", "scn2", "phi2"): (232.699, 3658481, 68.2),
+}
+
+
+def _row(result) -> dict:
+    return {"status": result.status, "cost": result.cost, "expanded_nodes": result.expanded_nodes,
+            "planning_time_s": result.planning_time_s, "steps": result.num_steps, "reason": result.reason}
+
+
+def main(argv=None) -> int:
+    """Run the table; prints it and writes the markdown and JSON files."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="bench", help="output folder (default bench/)")
+    parser.add_argument("--timeout-s", type=float, default=120.0, help="per-case search limit [s]")
+    parser.add_argument("--baseline-budget", type=int, default=20000,
+                        help="node budget of the paper-faithful baseline (expansions)")
+    parser.add_argument("--uniform-timeout-s", type=float, default=120.0,
+                        help="limit of the uniform-cost optimum runs on env1 [s]")
+    parser.add_argument("--envs", default="env1,env2,env3")
+    parser.add_argument("--skip-baseline", action="store_true")
+    args = parser.parse_args(argv)
+    tasks = load_tasks()
+    rows = []
+    for env_name in args.envs.split(","):
+        env = Environment.from_yaml(resolve(env_name, "environments"))
+        for scenario in ("scn1", "scn2"):
+            for task in ("phi1", "phi2"):
+                ours = plan(env, tasks[task], scenario=scenario, heuristic="levelset", timeout_s=args.timeout_s)
+                row = {"env": env_name, "scenario": scenario, "task": task, "ours": _row(ours),
+                       "paper": dict(zip(("cost", "expanded_nodes", "planning_time_s"),
+                                         PAPER.get((env_name, scenario, task), (None,) * 3)))}
+                if ours.status == "succeeded" and not args.skip_baseline:
+                    base = plan(env, tasks[task], scenario=scenario, heuristic="nearest", duplicate_detection=False,
+                                max_expansions=args.baseline_budget, timeout_s=args.timeout_s)
+                    row["baseline"] = _row(base)
+                    row["baseline"]["budget_exhausted"] = base.status != "succeeded"
+                if env_name == "env1" and ours.status == "succeeded":
+                    uniform = plan(env, tasks[task], scenario=scenario, heuristic="none",
+                                   timeout_s=args.uniform_timeout_s)
+                    row["uniform_cost"] = _row(uniform)
+                rows.append(row)
+                print(_line(row), flush=True)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    meta = {"machine": platform.processor() or platform.machine(), "python": platform.python_version(),
+            "date": time.strftime("%Y-%m-%d %H:%M"), "baseline_budget": args.baseline_budget}
+    (out / "table1.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1, default=str))
+    (out / "table1.md").write_text(_markdown(rows, meta))
+    total = sum(r["ours"]["planning_time_s"] for r in rows)
+    print(f"total planning time of the {len(rows)} cases: {total:.2f} s")
+    return 0
+
+
+def _fmt(value, digits=3):
+    if value is None:
+        return "-"
+    if isinstance(value, float) and math.isinf(value):
+        return "inf"
+    return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
+
+
+def _line(row) -> str:
+    o = row["ours"]
+    text = (f"{row['env']} {row['scenario']} {row['task']}: {o['status']} cost {_fmt(o['cost'])} "
+            f"expanded {o['expanded_nodes']} time {o['planning_time_s']:.3f} s")
+    if "baseline" in row:
+        b = row["baseline"]
+        text += f" | baseline {b['status']} exp {b['expanded_nodes']} {b['planning_time_s']:.2f} s"
+    if "uniform_cost" in row:
+        u = row["uniform_cost"]
+        text += f" | uniform {u['status']} cost {_fmt(u['cost'])} exp {u['expanded_nodes']}"
+    return text
+
+
+def _markdown(rows, meta) -> str:
+    lines = [
+        "# Table I re-measured",
+        "",
+        f"Generated by `python -m ltl_planner.bench` on {meta['date']} ({meta['machine']}, Python "
+        f"{meta['python']}). Paper numbers are from its Table I (other machine, other environments: "
+        f"the paper gives no coordinates, so costs are not comparable in absolute value). Baseline = "
+        f"paper-faithful A* (nearest-set heuristic, no duplicate detection) with a budget of "
+        f"{meta['baseline_budget']} expansions, same machine, same run; where it exhausts the budget the "
+        f"ratios are lower bounds (marked >=).",
+        "",
+        "| env | scn | task | cost | expanded | time [s] | paper cost | paper expanded | paper time [s] "
+        "| baseline expanded | baseline time [s] | expansions ratio | speed-up | uniform-cost cost |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        o, p = row["ours"], row["paper"]
+        b, u = row.get("baseline"), row.get("uniform_cost")
+        ratio = speed = base_exp = base_time = "-"
+        if b is not None:
+            mark = ">=" if b["budget_exhausted"] else ""
+            base_exp = f"{mark}{b['expanded_nodes']}"
+            base_time = f"{b['planning_time_s']:.2f}"
+            ratio = f"{mark}{b['expanded_nodes'] / max(o['expanded_nodes'], 1):.2f}"
+            speed = f"{mark}{b['planning_time_s'] / max(o['planning_time_s'], 1e-9):.2f}"
+        uniform = "-" if u is None else f"{_fmt(u['cost'])} ({u['status']}, {u['expanded_nodes']} exp)"
+        lines.append(
+            f"| {row['env']} | {row['scenario']} | {row['task']} | {_fmt(o['cost'])} | {o['expanded_nodes']} | "
+            f"{o['planning_time_s']:.3f} | {_fmt(p['cost'])} | {_fmt(p['expanded_nodes'])} | "
+            f"{_fmt(p['planning_time_s'])} | {base_exp} | {base_time} | {ratio} | {speed} | {uniform} |")
+    total = sum(r["ours"]["planning_time_s"] for r in rows)
+    lines += ["", f"Total planning time of the {len(rows)} cases: {total:.2f} s (paper: about 270 s).", ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
