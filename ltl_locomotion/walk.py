@@ -116,10 +116,11 @@ def standing_posture(robot: RobotModel, plan: WalkingPlan) -> InitialState:
 
 
 def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.6,
-                 on_tick: Callable[[object, object], None] | None = None) -> WalkResult:
+                 on_tick: Callable[[object, object], None] | None = None,
+                 config: ControllerConfig | None = None) -> WalkResult:
     """Run ``scenario`` closed loop until the plan ends (+ ``extra_time_s``) or a fall."""
     robot = load_robot_model()
-    controller = WalkingController(robot, ControllerConfig())
+    controller = WalkingController(robot, config if config is not None else ControllerConfig())
     backend = PyBulletBackend(scenario.terrain, gui=gui)
     plan = scenario.plan
     wall_start = time.perf_counter()

@@ -64,3 +64,46 @@ def place_next_foot(
     side = 1.0 if swing_is_left else -1.0
     local[1] = side * np.clip(side * local[1], limits.min_lateral_m, limits.max_lateral_m)
     return stance_xy + np.array([[c, -s], [s, c]]) @ local
+
+
+def angular_momentum_velocity(
+    com_velocity_in_world: np.ndarray, angular_momentum_about_com_in_world: np.ndarray, mass_kg: float, height_m: float
+) -> np.ndarray:
+    """Horizontal "ALIP velocity" L_p / (m z) [m/s] from the centroidal momentum (xy, world).
+
+    About the stance point p, L̇_p = m g (c - p) holds whatever the legs do internally, whereas
+    ċ is disturbed by the swing leg's reaction (each leg is 25 % of the mass). Using
+    L_p = L_c + (c - p) × m ċ in place of m z ċ makes the LIP prediction of the placement law
+    insensitive to that internal motion: v_eq = ċ_xy + (L_c,y, -L_c,x) / (m z).
+    """
+    correction = np.array([angular_momentum_about_com_in_world[1], -angular_momentum_about_com_in_world[0]])
+    return com_velocity_in_world[:2] + correction / (mass_kg * max(height_m, 0.2))
+
+
+def predict_dcm(stance_xy: np.ndarray, dcm_xy: np.ndarray, remaining_s: float, omega_1_s: float) -> np.ndarray:
+    """Closed-form LIP DCM at the scheduled touchdown: ξ(t+τ) = p + (ξ - p) e^{ω τ} [m]."""
+    return stance_xy + (dcm_xy - stance_xy) * np.exp(omega_1_s * max(remaining_s, 0.0))
+
+
+def offset_decay_gain(omega_1_s: float, next_step_duration_s: float, decay_per_step: float) -> float:
+    """Gain a on the DCM error in p = p* + a (ξ_pred - ξ*) so that the gait's offset from the plan
+    shrinks by ``decay_per_step`` each step.
+
+    With a = 1 (deadbeat on the DCM) a DCM error becomes a permanent offset of all later steps;
+    the error after the next step is e' = (a + (1 - a) E) e with E = e^{ω T}, so
+    a = (E - r) / (E - 1) gives e' = r e.
+    """
+    growth = float(np.exp(omega_1_s * next_step_duration_s))
+    return (growth - decay_per_step) / (growth - 1.0)
+
+
+def clamp_to_reach(
+    target_xy: np.ndarray, stance_xy: np.ndarray, heading_rad: float, swing_is_left: bool, limits: PlacementLimits
+) -> np.ndarray:
+    """Clamp a world target to the reach box of ``limits`` in the step's heading frame [m]."""
+    c, s = np.cos(heading_rad), np.sin(heading_rad)
+    local = np.array([[c, s], [-s, c]]) @ (target_xy - stance_xy)
+    local[0] = np.clip(local[0], limits.min_forward_m, limits.max_forward_m)
+    side = 1.0 if swing_is_left else -1.0
+    local[1] = side * np.clip(side * local[1], limits.min_lateral_m, limits.max_lateral_m)
+    return stance_xy + np.array([[c, -s], [s, c]]) @ local

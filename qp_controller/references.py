@@ -17,12 +17,12 @@ class QpWeights:
     regularisation: on q̈ and λ so that H is positive definite.
     """
 
-    com: float = 1e5
+    com: tuple[float, float, float] = (1e2, 1e2, 1e6)
     stance: float = 1e8
     swing: float = 1e5
     torque_change: float = 1e-2
     torque: float = 1e-4
-    base_orientation: tuple[float, float, float] = (1e4, 1e4, 1e2)
+    base_orientation: tuple[float, float, float] = (1e5, 1e5, 1e3)
     posture: float = 1e1
     regularisation: float = 1e-6
 

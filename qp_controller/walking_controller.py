@@ -26,13 +26,22 @@ from qp_controller import diagnostics as diag
 from qp_controller.build import build_qp
 from qp_controller.diagnostics import ControllerDiagnostics
 from qp_controller.exceptions import StateError
-from qp_controller.foot_placement import GRAVITY_M_S2, PlacementLimits, nominal_step_dcms, omega, place_next_foot
+from qp_controller.foot_placement import (
+    GRAVITY_M_S2,
+    PlacementLimits,
+    angular_momentum_velocity,
+    clamp_to_reach,
+    nominal_step_dcms,
+    offset_decay_gain,
+    omega,
+    predict_dcm,
+)
 from qp_controller.model_terms import ModelTerms, compute_model_terms, state_from_observation
 from qp_controller.plan import FEET, WalkingPlan
 from qp_controller.references import QpWeights, TaskReferences
 from qp_controller.robot_model import RobotModel
 from qp_controller.solve import ProxQpSolver, SolverSettings, solve_qp
-from qp_controller.swing_trajectory import swing_sample
+from qp_controller.swing_trajectory import swing_sample_timed
 from sim_bridge.observation import Observation
 
 
@@ -41,7 +50,8 @@ class ControllerConfig:
     """Gains [1/s^2, 1/s], timing and limits of the walking controller."""
 
     weights: QpWeights = field(default_factory=QpWeights)
-    solver: SolverSettings = field(default_factory=SolverSettings)
+    # No wall-clock guard: a result must not depend on how busy the machine is (iteration caps only).
+    solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=300, wall_clock_guard_s=float("inf")))
     placement: PlacementLimits = field(default_factory=PlacementLimits)
     stop_ticks: int = 10
     friction_coefficient: float = 0.8
@@ -52,9 +62,11 @@ class ControllerConfig:
     swing_kd: float = 50.0
     swing_clearance_m: float = 0.08
     swing_target_freeze_phase: float = 0.8
-    touchdown_min_phase: float = 0.6
-    touchdown_max_delay_s: float = 0.08
-    touchdown_sink_m: float = 0.005
+    touchdown_min_phase: float = 0.7
+    touchdown_sink_m: float = 0.0
+    touchdown_speed_m_s: float = 0.3
+    swing_apex_phase: float = 0.45
+    swing_horizontal_end_phase: float = 0.85
     base_kp: float = 150.0
     base_kd: float = 25.0
     posture_kp: float = 50.0
@@ -63,6 +75,8 @@ class ControllerConfig:
     safe_kp: float = 150.0
     safe_kd: float = 8.0
     time_step_s: float = 1e-3
+    use_angular_momentum: bool = True
+    placement_decay_per_step: float = 0.6
 
 
 def _yaw_matrix(yaw: float) -> np.ndarray:
@@ -83,6 +97,7 @@ class WalkingController:
         self.robot = robot
         self.config = config
         self._data = robot.model.createData()
+        self._momentum_data = robot.model.createData()
         self._solver = ProxQpSolver(config.solver)
         self._plan: WalkingPlan | None = None
         self._phase = diag.PHASE_STOP
@@ -180,6 +195,7 @@ class WalkingController:
         except StateError:
             return self._safe(observation, start, "not_finite")
         terms = compute_model_terms(self.robot, self._data, state)
+        self._q, self._v = state.q, state.v
         references, errors = self._references(observation, terms)
         problem = build_qp(self.robot, terms, references, self.config.weights)
         solution = solve_qp(problem, self._solver)
@@ -230,7 +246,13 @@ class WalkingController:
         steps = plan.footsteps
         com = terms.com_in_world
         com_velocity = terms.com_velocity_in_world
-        dcm = com[:2] + com_velocity[:2] / self._w
+        momentum = pin.computeCentroidalMomentum(self.robot.model, self._momentum_data, self._q, self._v)
+        height = max(float(com[2] - self._stance_position[2]), 0.3)
+        self._w_now = float(np.sqrt(GRAVITY_M_S2 / height))
+        velocity_eq = com_velocity[:2]
+        if cfg.use_angular_momentum:
+            velocity_eq = angular_momentum_velocity(com_velocity, np.array(momentum.angular), self.robot.total_mass_kg, height)
+        dcm = com[:2] + velocity_eq / self._w_now
         swing_foot = None
         swing_accel = np.zeros(3)
         swing_error = 0.0
@@ -243,7 +265,7 @@ class WalkingController:
             elapsed = t - self._step_start_s
             phase = elapsed / duration
             contact = observation.foot_contacts[swing_foot].in_contact
-            if (contact and phase >= cfg.touchdown_min_phase) or elapsed >= duration + cfg.touchdown_max_delay_s:
+            if contact and phase >= cfg.touchdown_min_phase:
                 self._touchdown(terms, swing_foot, t)
                 swing_foot = None if self._phase not in (
                     diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT) else self._swing_foot()
@@ -313,6 +335,12 @@ class WalkingController:
         k = self._step_index
         return steps[k].touchdown_time_s - steps[k - 1].touchdown_time_s
 
+    def _duration_after(self, k: int) -> float:
+        steps = self._plan.footsteps
+        if k + 1 < len(steps):
+            return steps[k + 1].touchdown_time_s - steps[k].touchdown_time_s
+        return self._step_duration()
+
     def _heading(self, t: float) -> float:
         steps = self._plan.footsteps
         k = min(self._step_index, len(steps) - 1)
@@ -335,29 +363,22 @@ class WalkingController:
         elapsed = t - self._step_start_s
         if elapsed / duration < cfg.swing_target_freeze_phase:
             nominal = np.array(steps[k].position_in_world, dtype=float)
-            xy = place_next_foot(
-                stance_xy=self._stance_position[:2],
-                stance_heading_rad=steps[k - 1].heading_rad,
-                swing_is_left=swing_foot == FEET[0],
-                dcm_xy=dcm,
-                remaining_s=duration - elapsed,
-                nominal_next_xy=nominal[:2],
-                nominal_next_dcm_xy=self._nominal_dcm[k],
-                com_height_m=self._plan.com_height_m,
-                limits=cfg.placement,
-            )
+            predicted = predict_dcm(self._stance_position[:2], dcm, duration - elapsed, self._w_now)
+            next_duration = self._duration_after(k)
+            gain = offset_decay_gain(self._w, next_duration, cfg.placement_decay_per_step)
+            target = nominal[:2] + gain * (predicted - self._nominal_dcm[k])
+            xy = clamp_to_reach(target, self._stance_position[:2], steps[k].heading_rad, swing_foot == FEET[0], cfg.placement)
             self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
-        sample = swing_sample(self._swing_start, self._swing_target, elapsed, duration, cfg.swing_clearance_m)
+        sample = swing_sample_timed(
+            self._swing_start, self._swing_target, elapsed, duration, cfg.swing_clearance_m,
+            cfg.swing_apex_phase, cfg.swing_horizontal_end_phase, cfg.touchdown_speed_m_s,
+        )
         velocity_ref = sample.velocity_in_world
-        if elapsed >= duration:
-            velocity_ref = np.array([0.0, 0.0, -0.2])  # keep descending until contact
         position = terms.foot_positions_in_world[swing_foot]
         velocity = terms.foot_velocities_in_world[swing_foot]
         accel = sample.acceleration_in_world + cfg.swing_kp * (sample.position_in_world - position) + cfg.swing_kd * (
             velocity_ref - velocity
         )
-        if elapsed >= duration:
-            accel = cfg.swing_kd * (velocity_ref - velocity)
         return accel, float(np.linalg.norm(sample.position_in_world - position))
 
     def _touchdown(self, terms: ModelTerms, swing_foot: str, t: float) -> None:
