@@ -59,19 +59,29 @@ class WorkerConfig:
 
 def _write_frame(stream, payload: object) -> None:
     data = pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)
-    stream.write(_LENGTH.pack(len(data)) + data)
-    stream.flush()
+    # Raw (unbuffered) writes may be partial on a pipe: loop until all is written.
+    view = memoryview(_LENGTH.pack(len(data)) + data)
+    while view:
+        written = stream.write(view)
+        view = view[written:]
+
+
+def _read_exact(stream, size: int) -> bytes:
+    # Unbuffered pipes return what is there (at most the pipe's 64 KiB): loop until complete.
+    chunks = []
+    remaining = size
+    while remaining > 0:
+        chunk = stream.read(remaining)
+        if not chunk:
+            raise EOFError(f"planning worker stream closed with {remaining} of {size} bytes missing")
+        chunks.append(chunk)
+        remaining -= len(chunk)
+    return b"".join(chunks)
 
 
 def _read_frame(stream) -> object:
-    header = stream.read(_LENGTH.size)
-    if len(header) < _LENGTH.size:
-        raise EOFError("planning worker stream closed")
-    (length,) = _LENGTH.unpack(header)
-    data = stream.read(length)
-    if len(data) < length:
-        raise EOFError("planning worker stream closed mid-frame")
-    return pickle.loads(data)
+    (length,) = _LENGTH.unpack(_read_exact(stream, _LENGTH.size))
+    return pickle.loads(_read_exact(stream, length))
 
 
 class PlanningProcess:

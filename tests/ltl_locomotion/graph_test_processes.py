@@ -98,3 +98,70 @@ def send_task(formula: str, domain_id: int, timeout_s: float = 30.0) -> subproce
         [sys.executable, "-m", "ltl_locomotion.send_task", formula, "--timeout", str(timeout_s)],
         env=ros_environment(domain_id), cwd=REPOSITORY, capture_output=True, text=True, timeout=timeout_s + 30,
     )
+
+
+class TaskClient:
+    """In-process rclpy participant on ``domain_id``: publishes /task, records /planner/status."""
+
+    def __init__(self, domain_id: int):
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from std_msgs.msg import String
+
+        from ltl_locomotion_msgs.msg import PlannerStatus
+
+        self._String = String
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node("graph_test_client", context=self.context)
+        self.statuses = []
+        self._lock = threading.Lock()
+        status_qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+                                durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.node.create_subscription(PlannerStatus, "/planner/status", self._on_status, status_qos)
+        self.publisher = self.node.create_publisher(String, "/task", 10)
+        self._executor = SingleThreadedExecutor(context=self.context)
+        self._executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._executor.spin, daemon=True)
+        self._thread.start()
+
+    def _on_status(self, message) -> None:
+        with self._lock:
+            self.statuses.append((time.monotonic(), message))
+
+    def wait_for_planner(self, timeout_s: float) -> None:
+        """Wait until the planner's /task subscription has matched."""
+        deadline = time.monotonic() + timeout_s
+        while self.publisher.get_subscription_count() == 0:
+            if time.monotonic() > deadline:
+                raise AssertionError(f"planner did not subscribe to /task within {timeout_s} s")
+            time.sleep(0.05)
+
+    def send(self, formula: str) -> float:
+        """Publish a task; return the monotonic send time."""
+        sent = time.monotonic()
+        self.publisher.publish(self._String(data=formula))
+        return sent
+
+    def wait_for_state(self, task: str, states: tuple, timeout_s: float, after_s: float = 0.0):
+        """(receive time, PlannerStatus) of the first status about ``task`` in ``states`` received after ``after_s``."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            with self._lock:
+                for received, message in self.statuses:
+                    if received >= after_s and message.task == task and message.state in states:
+                        return received, message
+            time.sleep(0.01)
+        with self._lock:
+            seen = [(m.task[:60], m.state, m.detail[:80]) for _, m in self.statuses]
+        raise AssertionError(f"no {states} status for {task!r} within {timeout_s} s; saw {seen}")
+
+    def close(self) -> None:
+        """Stop spinning and shut the context down."""
+        import rclpy
+
+        self._executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)

@@ -1,0 +1,82 @@
+"""PlanningWorker: real worker processes, real planner; outcomes bigger than a pipe buffer arrive whole."""
+
+import threading
+from pathlib import Path
+
+import pytest
+
+from ltl_planner.planning_worker import PlanningJob, PlanningWorker, WorkerConfig
+
+ENVIRONMENTS = Path(__file__).resolve().parents[2] / "config" / "environments"
+
+
+class _Outcomes:
+    def __init__(self):
+        self.items = []
+        self._condition = threading.Condition()
+
+    def __call__(self, outcome):
+        with self._condition:
+            self.items.append(outcome)
+            self._condition.notify_all()
+
+    def wait_for(self, job_id: int, timeout_s: float):
+        with self._condition:
+            found = self._condition.wait_for(lambda: any(o.job_id == job_id for o in self.items), timeout_s)
+            if not found:
+                raise AssertionError(f"no outcome for job {job_id} within {timeout_s} s; got {self.items}")
+            return next(o for o in self.items if o.job_id == job_id)
+
+
+@pytest.fixture
+def worker():
+    outcomes = _Outcomes()
+    planning = PlanningWorker(WorkerConfig(str(ENVIRONMENTS / "env1.yaml"), "scn1", "levelset", 4096), outcomes)
+    yield planning, outcomes
+    planning.close()
+
+
+def test_a_plan_larger_than_the_pipe_buffer_arrives_whole(worker):
+    planning, outcomes = worker
+    planning.submit(PlanningJob(1, "F yellow & G !obs"), timeout_s=60)
+    outcome = outcomes.wait_for(1, timeout_s=60)
+    assert outcome.state == "succeeded", outcome.detail
+    # Tens of steps of CoM samples: far more than 64 KiB pickled.
+    assert outcome.num_steps >= 10
+    assert len(outcome.com.time_s) == len(outcome.com.position_in_world) > 200
+
+
+def test_a_newer_job_preempts_the_running_one(worker):
+    planning, outcomes = worker
+    planning.submit(PlanningJob(1, "F blue & F red & F G yellow & G !obs"), timeout_s=60)
+    preempted = planning.submit(PlanningJob(2, "F yellow"), timeout_s=60)
+    assert preempted is not None and preempted.job_id == 1
+    first = outcomes.wait_for(1, timeout_s=5)
+    assert first.state == "preempted"
+    assert "preempted by the newer task 'F yellow'" in first.detail
+    assert outcomes.wait_for(2, timeout_s=60).state == "succeeded"
+
+
+def test_a_job_past_its_timeout_fails_by_name(worker):
+    planning, outcomes = worker
+    planning.submit(PlanningJob(1, "F blue & F red & F G yellow & G !obs"), timeout_s=0.2)
+    import time
+
+    time.sleep(0.5)
+    planning.check_timeout()
+    outcome = outcomes.wait_for(1, timeout_s=5)
+    assert outcome.state == "failed"
+    assert "planning ran past timeout_s" in outcome.detail
+
+
+def test_syntax_errors_and_unknown_propositions_are_rejected_in_the_worker(worker):
+    planning, outcomes = worker
+    planning.submit(PlanningJob(1, "F (red"), timeout_s=60)
+    rejected = outcomes.wait_for(1, timeout_s=30)
+    assert rejected.state == "rejected"
+    assert "syntax error at column" in rejected.detail
+    planning.submit(PlanningJob(2, "F purple"), timeout_s=60)
+    unknown = outcomes.wait_for(2, timeout_s=30)
+    assert unknown.state == "rejected"
+    assert "unknown propositions purple" in unknown.detail
+    assert "defines blue, obs, red, yellow" in unknown.detail
