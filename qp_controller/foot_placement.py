@@ -11,6 +11,7 @@ K = 1 on the DCM error (deadbeat in the LIP):
 The result is then clamped to the kinematically reachable box in the stance heading frame.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -107,3 +108,38 @@ def clamp_to_reach(
     side = 1.0 if swing_is_left else -1.0
     local[1] = side * np.clip(side * local[1], limits.min_lateral_m, limits.max_lateral_m)
     return stance_xy + np.array([[c, -s], [s, c]]) @ local
+
+
+def keep_on_level(
+    nominal_xy: np.ndarray,
+    target_xy: np.ndarray,
+    level_m: float,
+    terrain_height_m: Callable[[float, float], float],
+    edge_margin_m: float = 0.06,
+    tolerance_m: float = 0.01,
+    iterations: int = 8,
+) -> np.ndarray:
+    """The point furthest along nominal -> target whose neighbourhood lies on the planned level.
+
+    Sec. VII-B moves the next foot by bisection so that the keyframe stays in its bounded set; here
+    the bounded set is the planned foothold level: a point is admissible when the terrain within
+    ``edge_margin_m`` (centre and four neighbours) is at ``level_m`` within ``tolerance_m``. The
+    nominal foothold is assumed admissible; the boundary is found by bisection on the segment.
+    """
+
+    def admissible(xy: np.ndarray) -> bool:
+        for dx, dy in ((0.0, 0.0), (edge_margin_m, 0.0), (-edge_margin_m, 0.0), (0.0, edge_margin_m), (0.0, -edge_margin_m)):
+            if abs(terrain_height_m(float(xy[0] + dx), float(xy[1] + dy)) - level_m) > tolerance_m:
+                return False
+        return True
+
+    if admissible(target_xy):
+        return target_xy
+    low, high = 0.0, 1.0
+    for _ in range(iterations):
+        middle = 0.5 * (low + high)
+        if admissible(nominal_xy + middle * (target_xy - nominal_xy)):
+            low = middle
+        else:
+            high = middle
+    return nominal_xy + low * (target_xy - nominal_xy)

@@ -22,7 +22,7 @@ def lip_walking_plan(
     step_duration_s: float = 0.4,
     initial_double_support_s: float = 0.5,
     step_width_m: float = 0.2,
-    com_height_m: float = 0.65,
+    com_height_m: float = 0.70,
 ) -> WalkingPlan:
     """Plan straight or turning walking starting from feet side by side at the origin (heading 0).
 
@@ -54,7 +54,9 @@ def lip_walking_plan(
         time_s += step_duration_s
         z = terrain_height_m(float(xy[0]), float(xy[1])) + 0.01
         footsteps.append(Footstep(swing_foot, np.array([xy[0], xy[1], z]), heading, time_s))
-    return WalkingPlan(tuple(footsteps), _com_samples(footsteps, com_height_m), com_height_m=com_height_m)
+    return WalkingPlan(
+        tuple(footsteps), _com_samples(footsteps, com_height_m), com_height_m=com_height_m, terrain_height_m=terrain_height_m
+    )
 
 
 def _com_samples(footsteps: list[Footstep], com_height_m: float, dt_s: float = 1e-3) -> np.ndarray:

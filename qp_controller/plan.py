@@ -4,6 +4,7 @@ Both the planner (ltl_planner.planner.plan, N x 7 CoM arrays) and the LIP genera
 qp_controller.lip_plan produce this.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,12 +37,15 @@ class WalkingPlan:
     com_height_m: nominal CoM height above the stance foot used by the LIP model [m].
     final_capture_step: when True the last step is moved to the capture point so the robot ends
     at rest in double support instead of continuing to fall forward.
+    terrain_height_m: optional terrain height z(x, y) in world [m]; when given, the controller
+    keeps each feedback-moved foothold on the planned level (away from stair edges).
     """
 
     footsteps: tuple[Footstep, ...]
     com_samples_in_world: np.ndarray
     com_height_m: float = 0.65
     final_capture_step: bool = True
+    terrain_height_m: Callable[[float, float], float] | None = None
 
     def __post_init__(self) -> None:
         if len(self.footsteps) < 3:

@@ -31,6 +31,7 @@ from qp_controller.foot_placement import (
     PlacementLimits,
     angular_momentum_velocity,
     clamp_to_reach,
+    keep_on_level,
     nominal_step_dcms,
     offset_decay_gain,
     omega,
@@ -43,6 +44,10 @@ from qp_controller.robot_model import RobotModel
 from qp_controller.solve import ProxQpSolver, SolverSettings, solve_qp
 from qp_controller.swing_trajectory import swing_sample_timed
 from sim_bridge.observation import Observation
+
+
+#: Radius of the sphere feet (config/robot/biped.urdf): foot targets are sphere centres [m].
+FOOT_RADIUS_M = 0.01
 
 
 @dataclass(frozen=True)
@@ -253,6 +258,7 @@ class WalkingController:
         if cfg.use_angular_momentum:
             velocity_eq = angular_momentum_velocity(com_velocity, np.array(momentum.angular), self.robot.total_mass_kg, height)
         dcm = com[:2] + velocity_eq / self._w_now
+        self._dcm_now = dcm
         swing_foot = None
         swing_accel = np.zeros(3)
         swing_error = 0.0
@@ -364,10 +370,13 @@ class WalkingController:
         if elapsed / duration < cfg.swing_target_freeze_phase:
             nominal = np.array(steps[k].position_in_world, dtype=float)
             predicted = predict_dcm(self._stance_position[:2], dcm, duration - elapsed, self._w_now)
+            self._debug_prediction = (elapsed / duration, predicted)
             next_duration = self._duration_after(k)
             gain = offset_decay_gain(self._w, next_duration, cfg.placement_decay_per_step)
             target = nominal[:2] + gain * (predicted - self._nominal_dcm[k])
             xy = clamp_to_reach(target, self._stance_position[:2], steps[k].heading_rad, swing_foot == FEET[0], cfg.placement)
+            if self._plan.terrain_height_m is not None:
+                xy = keep_on_level(nominal[:2], xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m)
             self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
         sample = swing_sample_timed(
             self._swing_start, self._swing_target, elapsed, duration, cfg.swing_clearance_m,

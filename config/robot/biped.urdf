@@ -1,12 +1,14 @@
 <?xml version="1.0"?>
-<!-- Point-footed 3D biped of paper Sec. VII-B: five point masses (10 kg hip, four 2.5 kg at the
-     thigh and shank midpoints), thigh and shank 0.5 m, hips 0.2 m apart, 1 cm sphere feet.
+<!-- Point-footed 3D biped of paper Sec. VII-B: five point masses, thigh and shank 0.5 m, hips
+     0.2 m apart, 1 cm sphere feet. Masses: 16 kg hip and four 1 kg at the thigh and shank
+     midpoints (20 kg in all, as the public model's 10 kg + 4 x 2.5 kg); the lighter legs are a
+     documented deviation, see docs/robot_and_control.md (measured before/after).
      Actuation: per leg hip yaw (z), hip roll (x), hip pitch (y), knee (y) = 8 joints; see
      docs/robot_and_control.md for why 8 instead of the paper's 5.
      The base inertial origin is at zero: PyBullet reports the base pose of the inertial frame. -->
 <robot name="biped">
   <link name="base">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="10.0"/>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="16.0"/>
       <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial>
     <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
     <visual><origin xyz="0 0 0"/><geometry><box size="0.1 0.3 0.1"/></geometry></visual>
@@ -36,7 +38,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_thigh">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="2.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
     <collision><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.4"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>
@@ -47,7 +49,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_shank">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="2.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
     <collision><origin xyz="0 0 -0.225"/><geometry><cylinder radius="0.02" length="0.35"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>
@@ -84,7 +86,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="right_thigh">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="2.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
     <collision><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.4"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>
@@ -95,7 +97,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="right_shank">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="2.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
     <collision><origin xyz="0 0 -0.225"/><geometry><cylinder radius="0.02" length="0.35"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>

@@ -1,7 +1,5 @@
 """Closed-loop walking in real PyBullet (DIRECT) with the real QP controller (issue 5 (a), (b))."""
 
-import pytest
-
 from ltl_locomotion.walk import flat_scenario, run_scenario, stairs_scenario
 
 
@@ -11,11 +9,12 @@ def test_flat10_walks_ten_steps_without_falling():
     assert result.steps_completed == 10
     assert result.safe_command_ticks == 0
     # Step-to-step feedback moves the feet off the plan; they must stay near it.
-    assert result.foot_error_max_m < 0.35
+    assert result.foot_error_max_m < 0.2
 
 
-@pytest.mark.xfail(strict=True, reason="issue 5 not met yet: the robot falls on the stairs")
-def test_stairs4_climbs_without_falling():
+def test_stairs4_climbs_all_four_stairs_without_falling():
     result = run_scenario(stairs_scenario())
-    assert result.steps_completed == result.steps_planned
     assert not result.fell, result.fall_detail
+    assert result.steps_completed == result.steps_planned == 8
+    assert result.safe_command_ticks == 0
+    assert result.foot_error_max_m < 0.25
