@@ -44,7 +44,13 @@ from ltl_planner.automaton.formula import (
     UNTIL,
     Node,
 )
+from ltl_planner.automaton.implication import ImplicationChecker
 from ltl_planner.automaton.normal_form import reachable_nodes
+
+MAX_OBLIGATIONS_FOR_IMPLICATIONS = 300
+"""Above this many obligation formulas the pairwise implication search is skipped
+(it costs time quadratic in their number; the automaton is the same, only its
+exploration is larger)."""
 
 
 class Progression:
@@ -120,7 +126,38 @@ class Progression:
         if len(self._substitution) != num_vars:
             raise ValueError("Progression: substitution does not cover every variable")
         self._compose_cache: dict = {}
-        self.initial = b.conj(nonempty, b.variable(self._var_of[root.id]))
+        self._care = self._implication_care_set(obligations)
+        self._care_cache: dict = {}
+        self.initial = self._canonical(b.conj(nonempty, b.variable(self._var_of[root.id])))
+
+    def _implication_care_set(self, obligations: dict) -> int:
+        """Conjunction of ``!Y_f | Y_g`` over the obligation pairs with f => g.
+
+        Each clause is true of every trace (if f implies g, "empty or f" implies
+        "empty or g"), so conjoining it to a state does not change the state's
+        language; two states that differ only where the clauses are false are
+        then the same BDD, which BDD canonicity alone would not see.
+        """
+        b = self.bdd
+        care = TRUE
+        if len(obligations) > MAX_OBLIGATIONS_FOR_IMPLICATIONS:
+            return care
+        checker = ImplicationChecker()
+        for f_id, f in sorted(obligations.items()):
+            for g_id, g in sorted(obligations.items()):
+                if f_id != g_id and checker.implies(f, g):
+                    clause = b.disj(b.variable(self._var_of[f_id], False),
+                                    b.variable(self._var_of[g_id]))
+                    care = b.conj(care, clause)
+        return care
+
+    def _canonical(self, state: int) -> int:
+        # Memoised: most successors are states already seen.
+        result = self._care_cache.get(state)
+        if result is None:
+            result = self.bdd.conj(state, self._care)
+            self._care_cache[state] = result
+        return result
 
     def check_deadline(self) -> None:
         """Raise TranslationLimitError once the translation has run past timeout_s."""
@@ -129,7 +166,8 @@ class Progression:
     def successors(self, state: int) -> list:
         """``[h(state, letter) for letter in range(2 ** |AP|)]`` as state BDDs."""
         after = self.bdd.compose(state, self._substitution, self._compose_cache)
-        return self.bdd.cofactor_table(after, self.num_letter_vars)
+        canonical = self._canonical
+        return [canonical(s) for s in self.bdd.cofactor_table(after, self.num_letter_vars)]
 
     def accepting(self, state: int) -> bool:
         """Whether the state holds on the empty rest of the trace (N false, all Y_f true)."""
