@@ -63,6 +63,19 @@ def _ros_argument_value(value) -> str:
     return f"'{escaped}'"
 
 
+def _parsed_value(text: str):
+    # Numbers and booleans keep their type (a ROS parameter's type is fixed at declaration).
+    lowered = text.strip().lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
 def build_graph(options: argparse.Namespace) -> list:
     """Return the ProcessSpecs of the graph the options ask for, in start order."""
     environment_path = resolve_environment(options.env)
@@ -73,6 +86,15 @@ def build_graph(options: argparse.Namespace) -> list:
         "sim_node": {"environment": str(environment_path), "gui": bool(options.gui)},
         "controller_node": {},
     }
+    for override in options.param:
+        node_name, _, assignment = override.partition(".")
+        name, separator, value = assignment.partition(":=")
+        if node_name not in per_node_parameters or not name or not separator:
+            raise LtlLocomotionError(
+                f"--param {override!r} is not NODE.NAME:=VALUE with NODE one of {sorted(per_node_parameters)}; "
+                "fix: e.g. --param sim_node.command_timeout_s:=0.02"
+            )
+        per_node_parameters[node_name][name] = _parsed_value(value)
     selected = options.nodes.split(",") if options.nodes else list(NODE_MODULES)
     unknown = [name for name in selected if name not in NODE_MODULES]
     if unknown:
@@ -138,6 +160,8 @@ def parse_arguments(argv: list | None) -> argparse.Namespace:
     parser.add_argument("--plan-timeout", type=float, default=120.0, metavar="WALL_SECONDS",
                         help="with --until-done: fail when no plan has succeeded after this wall time")
     parser.add_argument("--foxglove", action="store_true", help="serve the graph on ws://127.0.0.1:8765")
+    parser.add_argument("--param", action="append", default=[], metavar="NODE.NAME:=VALUE",
+                        help="override one node parameter (repeatable), e.g. sim_node.command_timeout_s:=0.02")
     parser.add_argument("--nodes", default=None, help="debugging: start only these nodes, comma-separated")
     parser.add_argument("--sigint-timeout", type=float, default=5.0, help="seconds between SIGINT and SIGTERM")
     return parser.parse_args(argv)

@@ -6,8 +6,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ltl_locomotion.run_outcome import RunObservation
-from ltl_locomotion_msgs.msg import ControllerDiagnostics, FootstepPlan, PlannerStatus, SimDiagnostics, TaskProgress
-from rosgraph_msgs.msg import Clock
+from ltl_locomotion_msgs.msg import FootstepPlan, PlannerStatus, SimDiagnostics, TaskProgress
 from std_msgs.msg import String
 
 PLANNER_NODE_NAME = "planner_node"
@@ -17,7 +16,7 @@ STATUS_QOS = QoSProfile(
 
 
 class LaunchWatchNode(Node):
-    """Collects a RunObservation from /clock, /sim/diagnostics, /planner/status, /task/progress."""
+    """Collects a RunObservation from /sim/diagnostics, /planner/status, /task/progress, /plan/footsteps."""
 
     def __init__(self, initial_task: str | None):
         super().__init__("ltl_launch")
@@ -26,12 +25,12 @@ class LaunchWatchNode(Node):
         self._initial_task = initial_task
         self._task_sent = False
         self._task_publisher = self.create_publisher(String, "/task", 10)
-        self.create_subscription(Clock, "/clock", self._on_clock, 10)
+        # Not /clock nor /controller/diagnostics: at 1 kHz each, their callbacks would take CPU from
+        # the lockstep; /sim/diagnostics carries the simulation time ten times a second.
         self.create_subscription(SimDiagnostics, "/sim/diagnostics", self._on_sim_diagnostics, 10)
         self.create_subscription(PlannerStatus, "/planner/status", self._on_planner_status, STATUS_QOS)
         self.create_subscription(TaskProgress, "/task/progress", self._on_progress, 10)
         self.create_subscription(FootstepPlan, "/plan/footsteps", self._on_plan, STATUS_QOS)
-        self.create_subscription(ControllerDiagnostics, "/controller/diagnostics", self._on_controller, 10)
         if initial_task is not None:
             # /task is volatile: publish only once the planner's subscription has matched ours.
             self._send_timer = self.create_timer(0.1, self._send_initial_task)
@@ -54,10 +53,6 @@ class LaunchWatchNode(Node):
         self._task_sent = True
         self._send_timer.cancel()
         self.get_logger().info(f"sent task {self._initial_task!r} on /task")
-
-    def _on_clock(self, message: Clock) -> None:
-        with self._lock:
-            self._observation.sim_time_s = message.clock.sec + 1e-9 * message.clock.nanosec
 
     def _on_sim_diagnostics(self, message: SimDiagnostics) -> None:
         with self._lock:
@@ -89,7 +84,3 @@ class LaunchWatchNode(Node):
     def _on_plan(self, message: FootstepPlan) -> None:
         with self._lock:
             self._observation.num_steps = max(0, len(message.footsteps) - 1)
-
-    def _on_controller(self, message: ControllerDiagnostics) -> None:
-        with self._lock:
-            self._observation.step_index = message.step_index

@@ -165,6 +165,12 @@ class Supervisor:
             if not alive:
                 return
             for running in alive:
+                if stop_signal == signal.SIGINT:
+                    # A stopped (SIGSTOP, debugger) process can only act on SIGINT once continued.
+                    try:
+                        os.killpg(running.process.pid, signal.SIGCONT)
+                    except ProcessLookupError:
+                        pass
                 if stop_signal != signal.SIGINT:
                     self.log(f"[WARNING] [launch]: sending {stop_signal.name} to {running.spec.name}")
                 try:

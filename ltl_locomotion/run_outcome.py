@@ -32,7 +32,6 @@ class RunObservation:
         planner_state, planner_detail: latest /planner/status.
         verdict, automaton_state, level: latest /task/progress.
         num_steps: steps of the plan being walked [-].
-        step_index: step index reported by the controller [-].
     """
 
     task: str = ""
@@ -47,7 +46,6 @@ class RunObservation:
     automaton_state: int = -1
     level: int = -1
     num_steps: int = 0
-    step_index: int = 0
     notes: list = field(default_factory=list)
 
 
@@ -84,6 +82,6 @@ def _summary(headline: str, observation: RunObservation) -> str:
         f"ltl_launch: {headline}: task {observation.task!r}, sim time {observation.sim_time_s:.3f} s, "
         f"real-time factor {observation.real_time_factor:.3f}, planner {observation.planner_state or 'silent'}, "
         f"monitor {observation.verdict or 'silent'} (automaton state {observation.automaton_state}, "
-        f"level {observation.level}), step {observation.step_index}/{observation.num_steps}, "
+        f"level {observation.level}), planned steps {observation.num_steps}, "
         f"missed commands {observation.missed_commands}"
     )

@@ -26,7 +26,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
 from ltl_locomotion.take_loop_node import TakeLoop
-from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan
+from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan, SimDiagnostics
 
 LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -104,10 +104,12 @@ class ControllerNode(Node):
         }
         self._footsteps_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", noop, LATCHED_QOS)
         self._com_subscription = self.create_subscription(ComTrajectory, "/plan/com_trajectory", noop, LATCHED_QOS)
+        # The simulator judges falls on ground truth; the controller then sends its safe command.
+        self._sim_diagnostics_subscription = self.create_subscription(SimDiagnostics, "/sim/diagnostics", noop, 10)
         self._take_loop = TakeLoop(self, [
             self._joint_subscription, self._odom_subscription, self._com_position_subscription,
             *self._contact_subscriptions.values(),
-            self._footsteps_subscription, self._com_subscription,
+            self._footsteps_subscription, self._com_subscription, self._sim_diagnostics_subscription,
         ])
         self._latest = {}
         self._footsteps_message = None
@@ -127,6 +129,10 @@ class ControllerNode(Node):
             elif subscription is self._com_subscription:
                 self._com_message = message
                 self._try_plan()
+            elif subscription is self._sim_diagnostics_subscription:
+                if message.fell and self._has_plan and self._controller.phase != "fallen":
+                    self._controller.mark_fallen()
+                    self.get_logger().error(f"simulator reports a fall ({message.detail}); sending the safe command")
             else:
                 self._latest[subscription] = message
 

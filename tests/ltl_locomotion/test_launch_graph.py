@@ -68,3 +68,27 @@ def test_unknown_node_in_nodes_is_named(node_list):
     code = process.wait(timeout_s=20)
     assert code == 2
     assert "--nodes names ['bogus']" in process.text()
+
+
+def test_a_controller_that_stops_answering_ends_the_run_as_a_named_failure():
+    # 20 held ticks of 20 ms: the simulator gives up after 0.4 s of silence instead of hanging.
+    process = launcher(
+        ["--env", TEST_WORLD, "--task", "F red & F G yellow & G !obs", "--nodes", "planner_node,sim_node,controller_node",
+         "--param", "sim_node.command_timeout_s:=0.02", "--param", "sim_node.max_consecutive_missed_commands:=20"],
+        private_domain_id(5),
+    )
+    try:
+        pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: controller_node", timeout_s=10).group(1))
+        process.wait_for_line(r"stepping in lockstep at 1 kHz", timeout_s=60)
+        os.kill(pid, signal.SIGSTOP)
+        code = process.wait(timeout_s=30)
+    finally:
+        try:
+            os.kill(pid, signal.SIGCONT)
+        except (ProcessLookupError, UnboundLocalError):
+            pass
+        process.kill_tree()
+    text = process.text()
+    assert code == 3, text
+    assert "controller sent no command for 20 consecutive ticks (waited 0.02 s each" in text
+    assert "required node sim_node exited with exit code 3" in text
