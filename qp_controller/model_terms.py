@@ -6,7 +6,6 @@ LOCAL_WORLD_ALIGNED (world axes, foot origin) and the drift J̇q̇ is the *class
 of the frame, which is what a point-contact no-slip constraint needs.
 """
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,25 +53,33 @@ class ModelTerms:
 
 
 def state_from_observation(robot: RobotModel, observation: Observation) -> RobotState:
-    """Build Pinocchio's (q, v) from a ground-truth observation, mapping joints by name."""
+    """Build Pinocchio's (q, v) from a ground-truth observation, mapping joints by name.
+
+    q and v are views of one buffer so that a single finiteness check covers both.
+    """
     base = observation.base
-    world_R_base = base.world_R_base
+    world_T_base = base.world_T_base
+    world_R_base = world_T_base[:3, :3]
     quat = pin.Quaternion(world_R_base)
     quat.normalize()
+    names = robot.joint_names
+    positions, velocities = observation.joint_positions_rad, observation.joint_velocities_rad_s
     try:
-        joints_q = [observation.joint_positions_rad[name] for name in robot.joint_names]
-        joints_v = [observation.joint_velocities_rad_s[name] for name in robot.joint_names]
+        joints_q = [positions[name] for name in names]
+        joints_v = [velocities[name] for name in names]
     except KeyError as missing:
         raise StateError("observation joint name", str(missing)) from missing
-    q = np.concatenate([base.position_in_world, quat.coeffs(), joints_q])
-    v = np.concatenate(
-        [
-            world_R_base.T @ base.linear_velocity_base_in_world,
-            world_R_base.T @ base.angular_velocity_base_in_world,
-            joints_v,
-        ]
-    )
-    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+    nq = 7 + len(names)
+    buffer = np.empty(nq + 6 + len(names))
+    q, v = buffer[:nq], buffer[nq:]
+    q[:3] = world_T_base[:3, 3]
+    q[3:7] = quat.coeffs()
+    q[7:] = joints_q
+    # world_R_base.T @ x, written as x @ world_R_base: base-frame coordinates of a world vector.
+    np.matmul(base.linear_velocity_base_in_world, world_R_base, out=v[:3])
+    np.matmul(base.angular_velocity_base_in_world, world_R_base, out=v[3:6])
+    v[6:] = joints_v
+    if not np.isfinite(buffer).all():
         raise StateError("robot state (q, v)", (q, v))
     return RobotState(q=q, v=v)
 
@@ -80,30 +87,28 @@ def state_from_observation(robot: RobotModel, observation: Observation) -> Robot
 def compute_model_terms(robot: RobotModel, data: pin.Data, state: RobotState) -> ModelTerms:
     """Evaluate the rigid-body terms of eq. (15b-15e) at ``state`` (writes into ``data``).
 
-    One ``computeAllTerms`` pass gives M, the bias forces, the CoM and its Jacobian, the joint
-    Jacobians and the joint accelerations at q̈ = 0 (its forward pass leaves exactly those in
-    ``data.a``). The drifts J̇q̇ are read from that pass: the classical frame acceleration of each
-    foot, and the CoM acceleration from the stored kinematics (KinematicLevel.ACCELERATION), so
-    the kinematics are not run a second time. Same numbers as compute_model_terms_reference.
+    One ``computeAllTerms`` pass gives M (both triangles), the bias forces, the CoM and its
+    Jacobian, the joint Jacobians and the joint accelerations at q̈ = 0 (its forward pass leaves
+    exactly those in ``data.a``). The drifts J̇q̇ are read from that pass: the classical frame
+    acceleration of each foot, and the CoM acceleration from the stored kinematics
+    (KinematicLevel.ACCELERATION), so the kinematics are not run a second time. Same numbers as
+    compute_model_terms_reference (tests/qp_controller/test_tick_equivalence.py).
     """
     model = robot.model
     q, v = state.q, state.v
     pin.computeAllTerms(model, data, q, v)
     pin.updateFramePlacements(model, data)
     pin.centerOfMass(model, data, pin.KinematicLevel.ACCELERATION, False)
-    mass_matrix = np.array(data.M)
-    # computeAllTerms (crba) fills the upper triangle; mirror it (a no-op where already full).
-    lower = _lower_triangle_indices(model.nv)
-    mass_matrix[lower] = mass_matrix.T[lower]
     feet_p, feet_v, feet_j, feet_a = {}, {}, {}, {}
     frame = pin.LOCAL_WORLD_ALIGNED
+    oMf = data.oMf
     for foot, frame_id in robot.foot_frame_ids.items():
-        feet_p[foot] = data.oMf[frame_id].translation.copy()
+        feet_p[foot] = oMf[frame_id].translation.copy()
         feet_v[foot] = pin.getFrameVelocity(model, data, frame_id, frame).linear
         feet_a[foot] = pin.getFrameClassicalAcceleration(model, data, frame_id, frame).linear
         feet_j[foot] = pin.getFrameJacobian(model, data, frame_id, frame)[:3]
     return ModelTerms(
-        mass_matrix=mass_matrix,
+        mass_matrix=data.M.copy(),
         bias_forces=data.nle.copy(),
         com_in_world=data.com[0].copy(),
         com_velocity_in_world=data.vcom[0].copy(),
@@ -118,8 +123,3 @@ def compute_model_terms(robot: RobotModel, data: pin.Data, state: RobotState) ->
         joint_positions_rad=q[7:].copy(),
         joint_velocities_rad_s=v[6:].copy(),
     )
-
-
-@functools.cache
-def _lower_triangle_indices(size: int) -> tuple[np.ndarray, np.ndarray]:
-    return np.tril_indices(size, -1)

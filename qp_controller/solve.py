@@ -16,6 +16,7 @@ The wall-clock time is measured and reported (``solve_time_s``, ``over_time_budg
 changes the answer.
 """
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -147,7 +148,9 @@ class ProxQpSolver:
             lines = [line for line in str(error).splitlines() if line.strip()]
             return self._failed("solver_error", n, 0, start, False, " ".join(lines[-2:]))
         x = np.array(self._qp.results.x)
-        if status == "solved" and not np.isfinite(x).all():
+        # ProxQP ignores a NaN bound and reports "solved", so the bounds are checked here too
+        # (one sum: NaN anywhere in l or u makes it NaN; the ±1e20 "unbounded" entries do not).
+        if status == "solved" and (not np.isfinite(x).all() or math.isnan(problem.l.sum() + problem.u.sum())):
             status = "not_finite"
         if status != "solved":
             # Checked only on the failure path (it costs ~10 µs): a NaN/inf problem makes ProxQP
