@@ -1,12 +1,17 @@
 """``sim_node``: the PyBullet backend as a ROS node, in lockstep with the controller at 1 kHz.
 
+Start: it waits (simulation time standing still at 0) for the first plan on /plan/footsteps +
+/plan/com_trajectory, resets the robot once, standing on the plan's initial contacts
+(ltl_locomotion.plan_conversion), and from then on only joint torques move it.
+
 Every tick k (stamp k * 1 ms of simulation time) it publishes /clock (rosgraph_msgs/Clock),
 /joint_states (sensor_msgs/JointState: positions, velocities, and the efforts applied on the tick
 that led here), /sim/odom (nav_msgs/Odometry, base ground truth: pose in ``world``, twist in
-``base`` as REP 105 asks) and /sim/com (geometry_msgs/PointStamped, ground-truth CoM in
-``world``); then it waits for /controller/effort stamped with tick k and steps. See
-ltl_locomotion.lockstep for the timeout rule; /sim/diagnostics reports ticks, misses, the
-real-time factor and falls every ``diagnostics_period_ticks``.
+``base`` as REP 105 asks), /sim/com (geometry_msgs/PointStamped, ground-truth CoM in ``world``)
+and /sim/contacts/{left,right}_foot (geometry_msgs/WrenchStamped, total contact force on the
+foot in ``world``, zero without contact); then it waits for /controller/effort stamped with tick
+k and steps. See ltl_locomotion.lockstep for the timeout rule; /sim/diagnostics reports ticks,
+misses, the real-time factor and falls every ``diagnostics_period_ticks`` and at once on a fall.
 
 The loop is a WaitSet + take loop (ltl_locomotion.take_loop_node), not an executor: this node has
 no callbacks to run besides the command it waits for, and the executor's overhead per message is
