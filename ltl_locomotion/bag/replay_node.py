@@ -72,12 +72,20 @@ class ReplayNode(Node):
             self.clock_publisher = self.create_publisher(Clock, "/clock", QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self.published_count = 0
 
+    #: Extra wait after every publisher has matched [s]. DDS discovery is two-sided: our writer
+    #: can match a reader before that reader has matched our writer, and a sample sent in between
+    #: can be dropped by the reader (seen on a loaded 2-core machine: the first message lost).
+    MATCH_SETTLE_S = 0.3
+
     def wait_for_subscribers(self, timeout_s: float, should_stop: Callable[[], bool]) -> List[str]:
         """Wait until every publisher has a matched subscription; returns the topics still without."""
         deadline = time.monotonic() + timeout_s
         while True:
             unmatched = [topic for topic, pub in self.publishers_by_topic.items() if pub.get_subscription_count() == 0]
-            if not unmatched or time.monotonic() >= deadline or should_stop():
+            if not unmatched:
+                time.sleep(self.MATCH_SETTLE_S)
+                return unmatched
+            if time.monotonic() >= deadline or should_stop():
                 return unmatched
             time.sleep(0.01)
 
