@@ -153,20 +153,34 @@ def qp_structure(
 # read-only, so sharing them across callers cannot leak state.
 _STRUCTURES: dict[tuple, tuple[RobotModel, QpStructure]] = {}
 _MAX_CACHED_STRUCTURES = 16
+_LAST_STRUCTURE: list[tuple | None] = [None]
 
 
 def cached_qp_structure(
     robot: RobotModel, weights: QpWeights, friction_coefficient: float, max_normal_force_n: float
 ) -> QpStructure:
     """qp_structure, computed once per distinct argument set."""
+    last = _LAST_STRUCTURE[0]
+    # The walking controller passes the same robot and weights objects every tick: identity
+    # checks answer without hashing the weights dataclass.
+    if (
+        last is not None
+        and last[0] is robot
+        and last[1] is weights
+        and last[2] == friction_coefficient
+        and last[3] == max_normal_force_n
+    ):
+        return last[4]
     key = (id(robot), weights, friction_coefficient, max_normal_force_n)
     entry = _STRUCTURES.get(key)
     if entry is not None and entry[0] is robot:
-        return entry[1]
-    structure = qp_structure(robot, weights, friction_coefficient, max_normal_force_n)
-    if len(_STRUCTURES) >= _MAX_CACHED_STRUCTURES:
-        _STRUCTURES.clear()
-    _STRUCTURES[key] = (robot, structure)
+        structure = entry[1]
+    else:
+        structure = qp_structure(robot, weights, friction_coefficient, max_normal_force_n)
+        if len(_STRUCTURES) >= _MAX_CACHED_STRUCTURES:
+            _STRUCTURES.clear()
+        _STRUCTURES[key] = (robot, structure)
+    _LAST_STRUCTURE[0] = (robot, weights, friction_coefficient, max_normal_force_n, structure)
     return structure
 
 
