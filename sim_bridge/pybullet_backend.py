@@ -112,7 +112,7 @@ class PyBulletBackend(SimBackend):
     def _build_terrain(self, terrain: TerrainDescription) -> list[int]:
         client = self._client
         plane_shape = client.createCollisionShape(pybullet.GEOM_PLANE)
-        ids = [client.createMultiBody(0.0, plane_shape, -1, [0.0, 0.0, 0.0])]
+        ids = [client.createMultiBody(0.0, plane_shape, -1, [0.0, 0.0, terrain.ground_height_m])]
         for box in terrain.boxes:
             shape = client.createCollisionShape(pybullet.GEOM_BOX, halfExtents=list(box.half_extents_m))
             visual = client.createVisualShape(

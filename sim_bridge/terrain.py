@@ -4,6 +4,7 @@ The description is the backend-independent input of the terrain builder in
 sim_bridge.pybullet_backend; ``terrain_from_environment`` adapts the planner's Environment.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -46,14 +47,22 @@ class TerrainRegion:
 
 @dataclass(frozen=True)
 class TerrainDescription:
-    """Flat ground plane at z = 0 plus boxes and regions."""
+    """Flat ground plane at ``ground_height_m`` (z = 0 by default) plus boxes and regions.
+
+    height_function: optional exact walking-surface height z(x, y) [m] (e.g. the planner's
+    terrain); when absent ``height_at`` is computed from the boxes.
+    """
 
     boxes: tuple[TerrainBox, ...] = field(default_factory=tuple)
     regions: tuple[TerrainRegion, ...] = field(default_factory=tuple)
+    ground_height_m: float = 0.0
+    height_function: Callable[[float, float], float] | None = None
 
     def height_at(self, x_m: float, y_m: float) -> float:
-        """Highest top face of unrotated, unpitched boxes over (x, y), or 0 for the plane [m]."""
-        height = 0.0
+        """Highest top face of unrotated, unpitched boxes over (x, y), or the plane's height [m]."""
+        if self.height_function is not None:
+            return float(self.height_function(x_m, y_m))
+        height = self.ground_height_m
         for box in self.boxes:
             cx, cy, _ = box.centre_in_world
             hx, hy, _ = box.half_extents_m
@@ -87,3 +96,46 @@ def box_corners_xy(box: TerrainBox) -> np.ndarray:
     c, s = np.cos(box.yaw_rad), np.sin(box.yaw_rad)
     local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
     return local @ np.array([[c, s], [-s, c]]) + np.array(box.centre_in_world[:2])
+
+
+def terrain_from_environment(environment) -> TerrainDescription:
+    """Adapt a planner ``ltl_planner.environment.Environment`` to a TerrainDescription.
+
+    Levels, stair treads and ramps become the planner's own non-overlapping solid boxes
+    (``Environment.terrain_boxes``), obstacles solid boxes up to their height, and task regions
+    visual-only rectangles (their bounding boxes) 2 mm above the terrain at their centre. The
+    PyBullet plane sits at the bottom of the boxes (0.5 m under the lowest surface), and
+    ``height_at`` is the planner's exact height function, so the controller and the planner agree
+    on every foothold level.
+    """
+    boxes = []
+    for box in list(environment.terrain_boxes()) + list(environment.obstacle_boxes()):
+        boxes.append(
+            TerrainBox(
+                centre_in_world=tuple(float(v) for v in box.centre_in_world),
+                half_extents_m=tuple(float(v) for v in box.half_extents_m),
+                yaw_rad=float(box.yaw_rad),
+                pitch_rad=float(box.pitch_rad),
+            )
+        )
+    colours = {"blue": (0.1, 0.3, 1.0, 0.5), "red": (1.0, 0.1, 0.1, 0.5), "gold": (1.0, 0.8, 0.1, 0.5),
+               "yellow": (1.0, 0.9, 0.1, 0.5), "green": (0.1, 0.8, 0.2, 0.5)}
+    regions = []
+    for region in environment.regions:
+        outline = region.shape.bounding_box
+        (cx, cy), (sx, sy) = outline.centre_xy, outline.size_xy
+        z = float(environment.height_at(cx, cy)) + 0.002
+        regions.append(
+            TerrainRegion(
+                name=region.prop,
+                centre_in_world=(float(cx), float(cy), z),
+                half_extents_m=(float(sx) / 2.0, float(sy) / 2.0),
+                rgba=colours.get(region.colour, (0.5, 0.5, 0.5, 0.5)),
+            )
+        )
+    return TerrainDescription(
+        boxes=tuple(boxes),
+        regions=tuple(regions),
+        ground_height_m=float(environment.floor_z_m()),
+        height_function=environment.terrain.height_scalar,
+    )

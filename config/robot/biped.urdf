@@ -9,7 +9,7 @@
 <robot name="biped">
   <link name="base">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="16.0"/>
-      <inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial>
+      <inertia ixx="0.2" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.2"/></inertial>
     <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
     <visual><origin xyz="0 0 0"/><geometry><box size="0.1 0.3 0.1"/></geometry></visual>
   </link>
@@ -38,7 +38,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_thigh">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
     <collision><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.4"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>
@@ -49,7 +49,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="left_shank">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
     <collision><origin xyz="0 0 -0.225"/><geometry><cylinder radius="0.02" length="0.35"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>
@@ -86,7 +86,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="right_thigh">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
     <collision><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.4"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>
@@ -97,7 +97,7 @@
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="right_shank">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-4"/></inertial>
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
     <collision><origin xyz="0 0 -0.225"/><geometry><cylinder radius="0.02" length="0.35"/></geometry></collision>
     <visual><origin xyz="0 0 -0.25"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></visual>
   </link>

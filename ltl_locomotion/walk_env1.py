@@ -1,0 +1,75 @@
+"""The ``env1`` scenario of ``ltl_walk``: the planner's whole env1 plan for φ1, tracked to the end.
+
+``ltl_planner.planner.plan`` (Sec. V) gives p_0 .. p_K on the CoM line with headings ψ_k, the step
+times t_k, ζ_k, t_{k+1} and the CoM samples. In the paper's prismatic-pendulum primitive the CoM is
+at its apex above p_k at t_k and the stance switches to p_{k+1} at ζ_k, so foot p_{k+1} touches down
+at ζ_k. The robot's feet sit under its hips: each goes half the step width to its own side of p_k
+(as ltl_locomotion.plan_conversion does for the ROS path). The robot starts at rest on both feet
+``initial_double_support_s`` before the plan's t = 0 (the planner starts moving at 0.5 m/s).
+"""
+
+import numpy as np
+import yaml
+
+from ltl_locomotion.config_paths import config_directory, resolve_environment
+from qp_controller.lip_plan import _com_samples
+from qp_controller.plan import FEET, Footstep, WalkingPlan
+from sim_bridge.terrain import terrain_from_environment
+
+FOOT_RADIUS_M = 0.01
+STEP_WIDTH_M = 0.2
+INITIAL_DOUBLE_SUPPORT_S = 0.5
+
+
+def _foot_xyz(x: float, y: float, z: float, heading_rad: float, foot: str) -> np.ndarray:
+    side = 1.0 if foot == FEET[0] else -1.0
+    left = np.array([-np.sin(heading_rad), np.cos(heading_rad), 0.0])
+    return np.array([x, y, z]) + side * 0.5 * STEP_WIDTH_M * left + np.array([0.0, 0.0, FOOT_RADIUS_M])
+
+
+def walking_plan_from_result(result, environment) -> WalkingPlan:
+    """WalkingPlan (qp_controller.plan) for a succeeded ``PlanResult`` on ``environment``."""
+    steps = result.steps
+    offset = INITIAL_DOUBLE_SUPPORT_S
+    first_foot = FEET[steps[0].foot]
+    other = FEET[1] if first_foot == FEET[0] else FEET[0]
+    x0, y0, z0, h0 = result.footsteps[0]
+    footsteps = [
+        Footstep(other, _foot_xyz(x0, y0, z0, h0, other), float(h0), 0.0),
+        Footstep(first_foot, _foot_xyz(x0, y0, z0, h0, first_foot), float(h0), offset),
+    ]
+    for k in range(1, len(result.footsteps)):
+        x, y, z, heading = result.footsteps[k]
+        foot = FEET[steps[k].foot] if k < len(steps) else (FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0])
+        touchdown = offset + float(steps[k - 1].switch_time_s)
+        footsteps.append(Footstep(foot, _foot_xyz(x, y, z, heading, foot), float(heading), touchdown))
+    com = np.array(result.com, dtype=float)
+    stance_z = np.array([result.footsteps[min(int(i), len(result.footsteps) - 1)][2] for i in result.com_step_index])
+    com_height_m = float(np.median(com[:, 3] - stance_z))
+    # Lead-in: the LIP start from rest (a small lean whose growth starts the walk), then the planner's c(t).
+    lead_in = _com_samples(footsteps, com_height_m)
+    lead_in = lead_in[lead_in[:, 0] < offset]
+    planned = com.copy()
+    planned[:, 0] += offset
+    samples = np.vstack([lead_in, planned])
+    return WalkingPlan(tuple(footsteps), samples, com_height_m=com_height_m,
+                       terrain_height_m=environment.terrain.height_scalar)
+
+
+def env1_scenario(task: str = "phi1", scenario: str = "scn1"):
+    """Plan φ1 on env1 with the planner and wrap it as an ltl_walk Scenario."""
+    from ltl_locomotion.walk import Scenario  # noqa: PLC0415 (walk imports this module lazily)
+    from ltl_planner.environment import Environment  # noqa: PLC0415
+    from ltl_planner.planner import plan  # noqa: PLC0415
+
+    environment = Environment.from_yaml(resolve_environment("env1"))
+    formula = yaml.safe_load((config_directory() / "tasks.yaml").read_text())[task]
+    result = plan(environment, formula, scenario=scenario, timeout_s=120.0)
+    if result.status != "succeeded":
+        from ltl_locomotion.exceptions import LtlLocomotionError  # noqa: PLC0415
+
+        raise LtlLocomotionError(
+            f"the planner did not find an env1 plan for {task} ({result.status}: {result.reason}); "
+            "fix the planner or the task before walking it"
+        )
+    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment))
