@@ -1,19 +1,22 @@
 """Benchmark: ``python -m ltl_planner.automaton.bench`` prints translation and stepping times.
 
 Targets (issue 3): paper formulas (eq. 5, 16, 17) < 5 ms each; an 8-proposition
-formula of nesting depth 6 < 1 s; ``step_mask`` < 0.5 us per call.  When
-``mona`` or the ``ltlf2dfa`` package are installed they are run on the same
-formulas in the same run, side by side; otherwise the script says so.
+formula of nesting depth 6 < 1 s; ``step_mask`` < 0.5 us per call.  Families of
+large formulas (random depth-6 formulas and complete binary trees of depth 6
+over 8 propositions) are reported as distributions.  When ``mona`` and the
+``ltlf2dfa`` package are installed (benchmark extras, see docs/automaton.md)
+they translate the same formulas in the same run, side by side, and their
+automata are checked against ours (exact language equality on non-empty words,
+and random traces).
 """
 
 import argparse
-import importlib.util
 import random
-import shutil
 import statistics
 import time
 
-from ltl_planner.automaton.exceptions import TranslationLimitError
+from ltl_planner.automaton import reference
+from ltl_planner.automaton.exceptions import ReferenceToolError, TranslationLimitError
 from ltl_planner.automaton.translate import translate
 
 PAPER = {
@@ -23,13 +26,14 @@ PAPER = {
 }
 _UNARY = ("!", "X", "F", "G")
 _BINARY = ("&", "|", "U", "R", "->")
+PROPS8 = tuple(f"p{i}" for i in range(8))
 
 
-def random_formula(rng: random.Random, props: list, depth: int, full: bool = False) -> str:
+def random_formula(rng: random.Random, props, depth: int, full: bool = False) -> str:
     """Random formula of nesting depth ``depth`` whose leaves cycle through ``props``.
 
     A binary node has one operand of depth d-1 and the other of a random depth
-    below (``full=True``: both d-1, a complete tree of up to 2^(depth-1) leaves).
+    below (``full=True``: both d-1).  30 % of the inner nodes are unary.
     """
     counter = [0]
 
@@ -48,20 +52,38 @@ def random_formula(rng: random.Random, props: list, depth: int, full: bool = Fal
     return build(depth)
 
 
-def time_translate(formula: str, repeats: int) -> tuple:
+def complete_tree(rng: random.Random, props, depth: int, operators) -> str:
+    """Complete binary tree of nesting depth ``depth``: 2^(depth-1) leaves cycling
+    through ``props``, each inner node an operator drawn from ``operators``."""
+    counter = [0]
+
+    def build(d: int) -> str:
+        if d <= 1:
+            counter[0] += 1
+            return props[counter[0] % len(props)]
+        left = build(d - 1)
+        return f"({left}) {rng.choice(operators)} ({build(d - 1)})"
+
+    return build(depth)
+
+
+def time_translate(formula: str, repeats: int, timeout_s: float = 60.0) -> tuple:
+    """Median wall time of ``translate`` over ``repeats`` runs, and the DFA."""
     times = []
     dfa = None
     for _ in range(repeats):
         start = time.perf_counter()
-        dfa = translate(formula)
+        dfa = translate(formula, timeout_s=timeout_s)
         times.append(time.perf_counter() - start)
     return statistics.median(times), dfa
 
 
 def time_step_mask(dfa, calls: int) -> float:
+    """Seconds per ``step_mask`` call in a tight loop over random letters."""
     step = dfa.step_mask
     letters = 1 << len(dfa.propositions)
-    masks = [random.Random(0).randrange(letters) for _ in range(1024)]
+    rng = random.Random(0)
+    masks = [rng.randrange(letters) for _ in range(1024)]
     q = dfa.initial
     start = time.perf_counter()
     for i in range(calls):
@@ -69,49 +91,111 @@ def time_step_mask(dfa, calls: int) -> float:
     return (time.perf_counter() - start) / calls
 
 
+def _family(name: str, formulas: list, timeout_s: float) -> list:
+    """Translate each formula once; print one row each and the distribution."""
+    print(f"\n{name}: {len(formulas)} formulas")
+    print("   #  states  translate [ms]  props  chars")
+    results = []
+    for k, formula in enumerate(formulas):
+        try:
+            seconds, dfa = time_translate(formula, 1, timeout_s)
+        except TranslationLimitError as error:
+            print(f"{k:>4}  limit: {error.quantity} > {error.limit}")
+            results.append((formula, None, None))
+            continue
+        results.append((formula, seconds, dfa))
+        print(f"{k:>4}  {dfa.num_states:>6}  {seconds * 1e3:>14.1f}  {len(dfa.propositions):>5}"
+              f"  {len(formula):>5}")
+    done = [(s, d) for _, s, d in results if s is not None]
+    if done:
+        times = sorted(s for s, _ in done)
+        sizes = sorted(d.num_states for _, d in done)
+        under = sum(s < 1.0 for s in times)
+        print(f"  time [ms]: median {statistics.median(times) * 1e3:.1f}, "
+              f"p90 {times[int(0.9 * (len(times) - 1))] * 1e3:.1f}, max {times[-1] * 1e3:.1f}; "
+              f"{under}/{len(results)} under 1 s")
+        print(f"  states: median {statistics.median(sizes):.0f}, max {sizes[-1]}; "
+              f"{len(results) - len(done)} hit a limit")
+    return results
+
+
+def _side_by_side(cases: list, repeats: int) -> None:
+    """Ours vs ltlf2dfa + MONA on the same formulas, with a language cross-check."""
+    print("\nside by side with ltlf2dfa 2.0.0 + MONA (same NNF formula; MONA's count "
+          "includes its extra initial state 0)")
+    print(f"{'formula':<16} {'ours':>5} {'mona':>5} {'mona-1':>6} {'eps':>3} "
+          f"{'ours ms':>9} {'mona ms':>9} {'l2d ms':>9} {'l2d/ours':>8} {'mona/ours':>9} "
+          f"{'equal':>5} {'agree':>9}")
+    for name, formula in cases:
+        seconds, dfa = time_translate(formula, repeats)
+        try:
+            mona = reference.mona_translate(formula, dfa.propositions)
+        except ReferenceToolError as error:
+            print(f"{name:<16} {dfa.num_states:>5}  {error}")
+            continue
+        check = reference.compare(dfa, mona)
+        print(f"{name:<16} {dfa.num_states:>5} {mona.num_states:>5} {mona.num_states - 1:>6} "
+              f"{'yes' if check.mona_accepts_empty else 'no':>3} {seconds * 1e3:>9.2f} "
+              f"{mona.mona_seconds * 1e3:>9.2f} {mona.ltlf2dfa_seconds * 1e3:>9.2f} "
+              f"{mona.ltlf2dfa_seconds / seconds:>8.1f} {mona.mona_seconds / seconds:>9.2f} "
+              f"{'yes' if check.equivalent else 'NO':>5} {check.agree:>4}/{check.traces}")
+    print("eps: MONA's automaton accepts the empty word (ours never does: the empty "
+          "trace is not a model); equal: same language on all non-empty words")
+
+
 def main(argv=None) -> int:
     """Print the benchmark numbers."""
     parser = argparse.ArgumentParser(prog="python -m ltl_planner.automaton.bench")
-    parser.add_argument("--repeats", type=int, default=20)
-    parser.add_argument("--random-formulas", type=int, default=10)
+    parser.add_argument("--repeats", type=int, default=20, help="runs per paper formula")
+    parser.add_argument("--random-formulas", type=int, default=50)
+    parser.add_argument("--trees", type=int, default=10, help="complete trees per family")
     parser.add_argument("--step-calls", type=int, default=2_000_000)
+    parser.add_argument("--timeout-s", type=float, default=60.0, help="per translation")
+    parser.add_argument("--no-compare", action="store_true", help="skip ltlf2dfa/MONA")
+    parser.add_argument("--compare-big", action="store_true",
+                        help="also compare the largest depth-6 U/R tree (MONA takes ~10 s)")
     args = parser.parse_args(argv)
 
     print("formula                      states  median translate [ms]  target")
     for name, formula in PAPER.items():
         seconds, dfa = time_translate(formula, args.repeats)
         print(f"{name:<28} {dfa.num_states:>6}  {seconds * 1e3:>21.3f}  < 5 ms")
+
     rng = random.Random(2026)
-    props = [f"p{i}" for i in range(8)]
-    worst = 0.0
-    for k in range(args.random_formulas):
-        formula = random_formula(rng, props, 6)
-        try:
-            seconds, dfa = time_translate(formula, 1)
-        except TranslationLimitError as error:
-            print(f"random 8 props depth 6 #{k:<5}  limit: {str(error)[-120:]}")
-            worst = float("inf")
-            continue
-        worst = max(worst, seconds)
-        print(f"random 8 props depth 6 #{k:<5} {dfa.num_states:>6}  {seconds * 1e3:>21.3f}  < 1000 ms"
-              f"   ({len(dfa.propositions)} props, {len(formula)} chars)")
-    print(f"worst random: {worst * 1e3:.1f} ms")
-    for name in ("eq17",):
-        dfa = translate(PAPER[name])
-        per_call = time_step_mask(dfa, args.step_calls)
-        print(f"step_mask ({name}, {args.step_calls} calls): {per_call * 1e9:.1f} ns/call  (< 500 ns)")
-    dfa8 = translate(random_formula(random.Random(7), props, 6))
+    randoms = [random_formula(rng, PROPS8, 6) for _ in range(args.random_formulas)]
+    _family("random, 8 props, depth 6 (target < 1 s)", randoms, args.timeout_s)
+    trees_ur = [complete_tree(random.Random(seed), PROPS8, 6, ("U", "R"))
+                for seed in range(args.trees)]
+    _family("complete binary trees, depth 6, 32 leaves over 8 props, U/R", trees_ur,
+            args.timeout_s)
+    trees_mixed = [complete_tree(random.Random(seed), PROPS8, 6, ("&", "|", "U", "R"))
+                   for seed in range(args.trees)]
+    _family("complete binary trees, depth 6, 32 leaves over 8 props, & | U R", trees_mixed,
+            args.timeout_s)
+
+    print()
+    dfa = translate(PAPER["eq17"])
+    per_call = time_step_mask(dfa, args.step_calls)
+    print(f"step_mask (eq17, {args.step_calls} calls): {per_call * 1e9:.1f} ns/call  (< 500 ns)")
+    dfa8 = translate(trees_ur[2])
     per_call = time_step_mask(dfa8, args.step_calls)
     print(f"step_mask (8 props, {dfa8.num_states} states): {per_call * 1e9:.1f} ns/call")
 
-    mona = shutil.which("mona")
-    has_ltlf2dfa = importlib.util.find_spec("ltlf2dfa") is not None
-    if mona is None and not has_ltlf2dfa:
-        print("comparison: neither 'mona' (Debian package mona) nor 'ltlf2dfa' (PyPI) is "
-              "installed; no side-by-side numbers")
-    else:
-        print(f"comparison tools found: mona={mona}, ltlf2dfa={has_ltlf2dfa}; side-by-side "
-              "runs are not implemented yet")
+    if args.no_compare:
+        return 0
+    if not reference.available():
+        print("\ncomparison: 'mona' (Debian package mona) and 'ltlf2dfa' (PyPI) are not both "
+              "installed; no side-by-side numbers (see docs/automaton.md)")
+        return 0
+    cases = list(PAPER.items())
+    cases += [(f"random d6 #{k}", f) for k, f in enumerate(randoms[:10])]
+    cases += [(f"tree U/R d{d} s1", complete_tree(random.Random(1), PROPS8, d, ("U", "R")))
+              for d in (4, 5)]
+    cases += [(f"tree U/R d6 s{s}", trees_ur[s]) for s in (0, 2, 3)]
+    cases += [(f"tree &|UR d6 s{s}", trees_mixed[s]) for s in (0, 1)]
+    if args.compare_big:
+        cases.append(("tree U/R d6 s1", trees_ur[1]))
+    _side_by_side(cases, repeats=3)
     return 0
 
 

@@ -109,3 +109,17 @@ class AutomatonUsageError(AutomatonError):
     def __init__(self, value, message: str):
         self.value = value
         super().__init__(message)
+
+
+class ReferenceToolError(AutomatonError):
+    """An external reference translator (MONA / ltlf2dfa, benchmark only) failed.
+
+    Attributes:
+        tool: the tool's name (``"mona"`` or ``"ltlf2dfa"``).
+        detail: what went wrong, with an excerpt of the tool's output.
+    """
+
+    def __init__(self, tool: str, detail: str, fix: str):
+        self.tool = tool
+        self.detail = detail
+        super().__init__(f"reference tool {tool} failed: {detail}; {fix}")
