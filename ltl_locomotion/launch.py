@@ -84,7 +84,7 @@ def build_graph(options: argparse.Namespace) -> list:
         "planner_node": {"environment": str(environment_path)},
         "task_monitor": {"environment": str(environment_path)},
         "sim_node": {"environment": str(environment_path), "gui": bool(options.gui)},
-        "controller_node": {},
+        "controller_node": {"environment": str(environment_path)},
     }
     for override in options.param:
         node_name, _, assignment = override.partition(".")

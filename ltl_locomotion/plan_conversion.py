@@ -9,9 +9,9 @@ so each foot is placed half ``step_width_m`` to its own side of p_k (the robot s
 with both feet beside p_0).
 Controller side (qp_controller.plan.WalkingPlan): footsteps[0] and [1] are the initial contacts
 (the other foot, then p_0), footsteps[1].touchdown_time_s ends an initial double support of
-``initial_double_support_s``; footsteps[k + 1] = p_k touches down at that offset + t_k.
-The planned CoM samples are shifted by the same offset, and a straight segment from the point
-between the feet to the first planned sample is prepended for the double support.
+``initial_double_support_s``; footsteps[k + 1] = p_k touches down at that offset + zeta_{k-1}
+(the stance switches to p_k at the switching time of step k - 1). The planned CoM samples are
+shifted by the same offset, after the LIP lead-in from rest of qp_controller.lip_plan.
 """
 
 from dataclasses import dataclass
@@ -40,14 +40,20 @@ class ConversionSettings:
     initial_double_support_s: float = 0.5
 
 
-def walking_plan_from_messages(footstep_plan, com_trajectory, settings: ConversionSettings = ConversionSettings()):
+def walking_plan_from_messages(
+    footstep_plan, com_trajectory, settings: ConversionSettings = ConversionSettings(), terrain_height_m=None
+):
     """WalkingPlan for ``footstep_plan`` (FootstepPlan) and ``com_trajectory`` (ComTrajectory).
+
+    ``terrain_height_m(x, y)`` [m], when given, lets the controller keep feedback-moved footholds
+    on the planned level.
 
     Raises:
         PlanConversionError: fewer than two footsteps, feet that do not alternate, no CoM samples,
             or messages of different tasks.
     """
     from qp_controller.exceptions import PlanError
+    from qp_controller.lip_plan import _com_samples
     from qp_controller.plan import Footstep, WalkingPlan
 
     steps = list(footstep_plan.footsteps)
@@ -72,28 +78,27 @@ def walking_plan_from_messages(footstep_plan, com_trajectory, settings: Conversi
         Footstep(_FOOT_NAMES[int(first.foot)], _foot_position(first, int(first.foot), settings),
                  float(first.heading_rad), offset_s),
     ]
-    for step in steps[1:]:
+    for k in range(1, len(steps)):
+        step = steps[k]
+        # In the prismatic-pendulum primitive the stance switches to p_k at zeta_{k-1}: that is
+        # when foot p_k touches down (the same reading as ltl_locomotion.walk_env1).
         walking_steps.append(
             Footstep(_FOOT_NAMES[int(step.foot)], _foot_position(step, int(step.foot), settings),
-                     float(step.heading_rad), offset_s + float(step.start_time_s))
+                     float(step.heading_rad), offset_s + float(steps[k - 1].switch_time_s))
         )
     rows = np.array([
         [s.time_s + offset_s, s.position.x, s.position.y, s.position.z, s.velocity.x, s.velocity.y, s.velocity.z]
         for s in com_trajectory.samples
     ])
-    between_feet = 0.5 * (walking_steps[0].position_in_world + walking_steps[1].position_in_world)
-    start = np.array([between_feet[0], between_feet[1], rows[0, 3]])
-    lead_in_times = np.arange(0.0, offset_s, max(com_trajectory.sample_period_s, 1e-3))
-    lead_in = [
-        [t, *(start + (rows[0, 1:4] - start) * (t / offset_s)), *((rows[0, 1:4] - start) / offset_s)]
-        for t in lead_in_times
-    ]
-    samples = np.vstack([np.array(lead_in).reshape(-1, 7), rows])
     # LIP height: CoM above the stance contact of each sample's step, the nominal value of the plan.
     stance_z = np.array([steps[min(int(s.step_index), len(steps) - 1)].position.z for s in com_trajectory.samples])
     com_height_m = float(np.median(rows[:, 3] - stance_z))
     try:
-        return WalkingPlan(tuple(walking_steps), samples, com_height_m=com_height_m)
+        # Lead-in: the LIP start from rest on both feet (the planner starts moving at t = 0).
+        lead_in = _com_samples(walking_steps, com_height_m)
+        lead_in = lead_in[lead_in[:, 0] < offset_s]
+        return WalkingPlan(tuple(walking_steps), np.vstack([lead_in, rows]), com_height_m=com_height_m,
+                           terrain_height_m=terrain_height_m)
     except PlanError as error:
         raise PlanConversionError(f"the planner's footsteps are not a walk the controller can track: {error}") from error
 

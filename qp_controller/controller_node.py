@@ -91,8 +91,14 @@ class ControllerNode(Node):
         """``controller_factory() -> WalkingController``."""
         super().__init__("controller_node")
         self.declare_parameter("diagnostics_stride", 1)
+        self.declare_parameter("environment", "env1")
         self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
         self._controller = controller_factory()
+        from ltl_locomotion.config_paths import resolve_environment
+        from ltl_planner.environment.environment import Environment
+
+        # Terrain heights let the controller keep feedback-moved footholds on the planned level.
+        self._environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
         self._effort_publisher = self.create_publisher(JointState, "/controller/effort", LOCKSTEP_QOS)
         self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics", LOCKSTEP_QOS)
         noop = lambda _message: None  # noqa: E731 (the take loop reads; no callback ever runs)
@@ -143,7 +149,9 @@ class ControllerNode(Node):
         if footsteps is None or com is None or footsteps.header.stamp != com.header.stamp:
             return
         try:
-            self._pending_plan = walking_plan_from_messages(footsteps, com)
+            self._pending_plan = walking_plan_from_messages(
+                footsteps, com, terrain_height_m=self._environment.terrain.height_scalar
+            )
         except PlanConversionError as error:
             self.get_logger().error(f"ignoring the plan for {footsteps.task!r}: {error}")
             return
@@ -233,7 +241,9 @@ def build_walking_controller():
 
 def main(args=None) -> int:
     """Run the controller node until SIGINT/SIGTERM."""
+    from ltl_locomotion.exceptions import LtlLocomotionError
     from ltl_locomotion.stop_signals import install_stop_handlers
+    from ltl_planner.exceptions import LtlPlannerError
     from qp_controller.exceptions import QpControllerError
 
     stop_requested = install_stop_handlers()
@@ -241,7 +251,7 @@ def main(args=None) -> int:
     try:
         try:
             node = ControllerNode(build_walking_controller)
-        except QpControllerError as error:
+        except (QpControllerError, LtlPlannerError, LtlLocomotionError) as error:
             print(f"controller_node: cannot start: {error}", file=sys.stderr)
             return 2
         node.stop_requested = stop_requested

@@ -294,22 +294,10 @@ def build_pybullet_backend(environment: str, gui: bool):
     from ltl_locomotion.config_paths import resolve_environment
     from ltl_planner.environment.environment import Environment
     from sim_bridge.pybullet_backend import PyBulletBackend
+    from sim_bridge.terrain import terrain_from_environment
 
     world = Environment.from_yaml(resolve_environment(environment))
-    return PyBulletBackend(terrain=_terrain_of(world), gui=gui)
-
-
-def _terrain_of(world):
-    import sim_bridge.terrain as terrain
-
-    if hasattr(terrain, "terrain_from_environment"):
-        return terrain.terrain_from_environment(world)
-    # Until sim_bridge ships its adapter: the planner's boxes map one to one.
-    boxes = tuple(
-        terrain.TerrainBox(tuple(box.centre_in_world), tuple(box.half_extents_m), float(box.yaw_rad), float(box.pitch_rad))
-        for box in [*world.terrain_boxes(), *world.obstacle_boxes()]
-    )
-    return terrain.TerrainDescription(boxes=boxes)
+    return PyBulletBackend(terrain=terrain_from_environment(world), gui=gui)
 
 
 def main(args=None) -> int:
