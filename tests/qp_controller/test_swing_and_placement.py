@@ -32,3 +32,53 @@ def test_placement_never_crosses_the_stance_foot():
         limits=PlacementLimits(min_lateral_m=0.12),
     )
     assert target[1] == pytest.approx(-0.12)
+
+
+def test_timed_swing_lands_at_the_target_height_at_the_scheduled_time_moving_down():
+    from qp_controller.swing_trajectory import swing_sample_timed
+
+    start, target = np.array([0.0, -0.1, 0.01]), np.array([0.6, -0.1, 0.09])
+    at_end = swing_sample_timed(start, target, 0.4, 0.4, 0.08, touchdown_speed_m_s=0.3)
+    assert at_end.position_in_world == pytest.approx(target)
+    assert at_end.velocity_in_world[2] == pytest.approx(-0.3)
+    # Horizontal motion is over before touchdown: the foot comes down onto the tread from above.
+    late = swing_sample_timed(start, target, 0.36, 0.4, 0.08)
+    assert late.position_in_world[:2] == pytest.approx(target[:2])
+    assert late.position_in_world[2] > target[2] + 0.005
+    apex = swing_sample_timed(start, target, 0.18, 0.4, 0.08)
+    assert apex.position_in_world[2] == pytest.approx(0.17)
+    # Past the schedule the reference keeps descending until contact is detected.
+    assert swing_sample_timed(start, target, 0.5, 0.4, 0.08).position_in_world[2] == pytest.approx(0.06)
+
+
+def test_offset_decay_gain_shrinks_the_dcm_error_by_the_asked_ratio_in_the_lip():
+    from qp_controller.foot_placement import offset_decay_gain
+
+    w, duration, ratio = omega(0.7), 0.4, 0.6
+    gain = offset_decay_gain(w, duration, ratio)
+    error = 0.05
+    # Foot moved by gain * error; the DCM error after the next step is foot offset + (error - foot offset) e^{wT}.
+    next_error = gain * error + (error - gain * error) * np.exp(w * duration)
+    assert next_error == pytest.approx(ratio * error)
+    assert offset_decay_gain(w, duration, 1.0) == pytest.approx(1.0)
+
+
+def test_keep_on_level_bisects_back_from_a_stair_edge():
+    from qp_controller.foot_placement import keep_on_level
+
+    def height(x, y):
+        return 0.16 if 1.0 <= x < 1.4 else 0.08
+
+    nominal, target = np.array([1.2, 0.1]), np.array([0.95, 0.1])
+    kept = keep_on_level(nominal, target, 0.16, height, edge_margin_m=0.06)
+    assert 1.06 <= kept[0] < 1.07
+    assert kept[1] == pytest.approx(0.1)
+    inside = np.array([1.15, 0.12])
+    assert keep_on_level(nominal, inside, 0.16, height) is inside
+
+
+def test_angular_momentum_velocity_adds_the_centroidal_spin_to_the_com_velocity():
+    from qp_controller.foot_placement import angular_momentum_velocity
+
+    v = angular_momentum_velocity(np.array([0.3, -0.1, 0.0]), np.array([2.0, 1.0, 0.5]), 20.0, 0.7)
+    assert v == pytest.approx([0.3 + 1.0 / 14.0, -0.1 - 2.0 / 14.0])

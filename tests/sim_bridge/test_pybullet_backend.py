@@ -49,3 +49,21 @@ def test_closed_backend_refuses_to_step():
     backend.close()
     with pytest.raises(BackendClosedError, match="closed"):
         backend.step({})
+
+
+def test_env1_terrain_matches_the_planner_heights_and_builds_in_pybullet():
+    from ltl_locomotion.config_paths import resolve_environment
+    from ltl_planner.environment import Environment
+    from sim_bridge.pybullet_backend import PyBulletBackend
+    from sim_bridge.terrain import terrain_from_environment
+
+    environment = Environment.from_yaml(resolve_environment("env1"))
+    terrain = terrain_from_environment(environment)
+    assert terrain.ground_height_m == pytest.approx(environment.floor_z_m())
+    for x, y in ((1.0, 1.0), (7.0, 7.0), (7.7, 7.0), (10.0, 9.0), (2.0, 9.0), (2.5, 6.8)):
+        assert terrain.height_at(x, y) == pytest.approx(float(environment.height_at(x, y)))
+    assert {region.name for region in terrain.regions} == {"blue", "red", "yellow", "obs"}
+    tops = [box.top_z_m for box in terrain.boxes]
+    assert max(tops) >= 1.0  # obstacles stand 1 m above the ground
+    with PyBulletBackend(terrain) as backend:
+        assert backend.joint_names
