@@ -23,6 +23,7 @@ import importlib.util
 import os
 import random
 import re
+import resource
 import shutil
 import subprocess
 import tempfile
@@ -144,8 +145,21 @@ def _parse_mona_output(output: str, num_props: int) -> tuple:
     return num_states, table, tuple(accepting)
 
 
-def mona_translate(formula: str, propositions: tuple, timeout_s: float = 600.0) -> MonaDfa:
-    """Translate with ltlf2dfa + MONA; raise ReferenceToolError if they fail or are absent."""
+MONA_MEMORY_LIMIT_BYTES = 4 << 30
+"""Address-space cap for the ``mona`` process: on a complete depth-6 U/R tree it grew
+to 23 GB and was killed by the kernel's OOM killer, taking memory from everything
+else on the machine; capped, it fails alone and cleanly."""
+
+
+def _limit_memory() -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (MONA_MEMORY_LIMIT_BYTES, MONA_MEMORY_LIMIT_BYTES))
+
+
+def mona_translate(formula: str, propositions: tuple, timeout_s: float = 300.0) -> MonaDfa:
+    """Translate with ltlf2dfa + MONA; raise ReferenceToolError if they fail or are absent.
+
+    ``mona`` runs with at most ``timeout_s`` seconds and MONA_MEMORY_LIMIT_BYTES.
+    """
     if not available():
         raise ReferenceToolError("mona/ltlf2dfa", "not installed", _INSTALL)
     # Imported here: an optional benchmark extra, not a dependency.
@@ -164,11 +178,20 @@ def mona_translate(formula: str, propositions: tuple, timeout_s: float = 600.0) 
         try:
             # Same flags as ltlf2dfa's own invocation.
             run = subprocess.run(["mona", "-q", "-u", "-w", path], capture_output=True,
-                                 text=True, timeout=timeout_s, check=False)
+                                 text=True, timeout=timeout_s, check=False,
+                                 preexec_fn=_limit_memory)
         except subprocess.TimeoutExpired as error:
             raise ReferenceToolError("mona", f"no answer within {timeout_s} s",
                                      "give a larger timeout_s") from error
         mona_s = time.perf_counter() - start
+    if run.returncode != 0:
+        raise ReferenceToolError(
+            "mona",
+            f"exit status {run.returncode} after {mona_s:.1f} s "
+            f"(output {(run.stderr + run.stdout).strip()[-200:]!r})",
+            f"it is capped at {MONA_MEMORY_LIMIT_BYTES >> 30} GiB of address space; "
+            "a failed allocation there means the formula needs more",
+        )
     num_states, table, accepting = _parse_mona_output(run.stdout, len(propositions))
     return MonaDfa(num_states, table, accepting, mona_s, encode_s + mona_s)
 
