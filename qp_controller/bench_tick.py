@@ -1,4 +1,4 @@
-"""Tick-time benchmark: ``python -m qp_controller.bench_tick [SCENARIO] [--no-reference]``.
+"""Tick-time benchmark: ``python -m qp_controller.bench_tick [SCENARIO] [--adapter-caps] [--no-reference]``.
 
 Runs a whole ltl_walk scenario closed loop (flat10 by default) and prints p50/p90/p99/max of each
 stage of a 1 ms tick: model update (state_from_observation + compute_model_terms), QP build
@@ -6,11 +6,15 @@ stage of a 1 ms tick: model update (state_from_observation + compute_model_terms
 diagnostics), the whole controller tick (WalkingController.compute), the simulator step
 (PyBulletBackend.step, which includes reading the observation), and the real-time factor of
 simulation + control together (sim time / wall time of the loop; >= 1 means at least real time).
+Each stage is reported in wall-clock time and in this thread's CPU time (time.thread_time): on
+a shared machine the wall-clock tail is other processes' time slices (docs/controller_performance.md).
 
 The stages inside WalkingController.compute are timed by swapping the module-level functions the
 controller calls for timed wrappers for the duration of the run (restored afterwards); the
-wrappers add about 1 µs per stage. Unless --no-reference is given, the same scenario is then run
-again with the original, slow code path (qp_controller.build_reference) for comparison.
+wrappers add about 1-2 µs per stage. Unless --no-reference is given, the same scenario is then
+run again with the original code path (qp_controller.build_reference: model terms, builder and
+ProxQP adapter as they were) for comparison. --adapter-caps solves with SolverSettings() instead
+of ControllerConfig().solver.
 """
 
 import argparse
@@ -37,22 +41,45 @@ STAGES = ("model update", "QP build", "solve", "controller rest", "controller ti
 
 @dataclass(frozen=True)
 class TickPath:
-    """The functions WalkingController.compute calls for model update, build and solve."""
+    """The functions WalkingController.compute calls for model update, build and solve.
+
+    make_solve_qp returns a fresh solve function per run (the original adapter holds its own
+    warm start); uses_controller_solver: whether that function uses the controller's ProxQpSolver
+    (and so ControllerConfig().solver / --adapter-caps) or its own fixed settings.
+    """
 
     name: str
     state_from_observation: Callable
     compute_model_terms: Callable
     build_qp: Callable
-    solve_qp: Callable
+    make_solve_qp: Callable[[], Callable]
+    uses_controller_solver: bool
 
 
-FAST_PATH = TickPath("optimised", model_terms.state_from_observation, model_terms.compute_model_terms, build_qp, solve_qp)
+def _original_solve_qp_factory() -> Callable:
+    original = build_reference.OriginalProxQpSolver()
+
+    def original_solve_qp(problem, solver):  # noqa: ARG001 (the controller's solver is not used)
+        return original.solve(problem)
+
+    return original_solve_qp
+
+
+FAST_PATH = TickPath(
+    "optimised",
+    model_terms.state_from_observation,
+    model_terms.compute_model_terms,
+    build_qp,
+    lambda: solve_qp,
+    True,
+)
 REFERENCE_PATH = TickPath(
-    "reference (original)",
+    "original (qp_controller.build_reference: state, terms, builder and ProxQP adapter as before)",
     build_reference.state_from_observation_reference,
     build_reference.compute_model_terms_reference,
     build_reference.build_qp_reference,
-    solve_qp,
+    _original_solve_qp_factory,
+    False,
 )
 
 
@@ -75,7 +102,7 @@ class BenchResult:
     steps_planned: int
     solver_statuses: dict[str, int]
     max_iterations: int
-    solver_settings: SolverSettings
+    solver: str
 
 
 def _timed(function: Callable, sink: list[float], cpu_sink: list[float]) -> Callable:
@@ -100,7 +127,7 @@ def _instrumented(path: TickPath, sinks: dict[str, list[float]]) -> Iterator[Non
     walking.state_from_observation = _timed(path.state_from_observation, sinks["_state"], sinks["_state cpu"])
     walking.compute_model_terms = _timed(path.compute_model_terms, sinks["_terms"], sinks["_terms cpu"])
     walking.build_qp = _timed(path.build_qp, sinks["QP build"], sinks["QP build cpu"])
-    walking.solve_qp = _timed(path.solve_qp, sinks["solve"], sinks["solve cpu"])
+    walking.solve_qp = _timed(path.make_solve_qp(), sinks["solve"], sinks["solve cpu"])
     try:
         yield
     finally:
@@ -178,7 +205,8 @@ def run_bench(
         steps_planned=plan.step_count,
         solver_statuses=statuses,
         max_iterations=max_iterations,
-        solver_settings=config.solver,
+        solver=str(config.solver) if path.uses_controller_solver else "original adapter: caps 100 x 50, "
+        "eps_primal_inf 1e-4, cold retry on any failure, 5 ms wall-clock rejection",
     )
 
 
@@ -188,7 +216,7 @@ def format_result(result: BenchResult) -> str:
         f"path: {result.path}: {result.qp_ticks} QP ticks of {result.ticks}, fell: {result.fell}, "
         f"steps: {result.steps_completed}/{result.steps_planned}, statuses: {result.solver_statuses}, "
         f"max iterations: {result.max_iterations}",
-        f"solver: {result.solver_settings}",
+        f"solver: {result.solver}",
         f"{'stage [ms]':<18}{'wall p50':>9}{'p90':>8}{'p99':>8}{'max':>8}  |{'cpu p50':>8}{'p90':>8}{'p99':>8}{'max':>8}",
     ]
     for stage in STAGES:

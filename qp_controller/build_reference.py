@@ -150,3 +150,61 @@ def state_from_observation_reference(robot: RobotModel, observation: Observation
     if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
         raise StateError("robot state (q, v)", (q, v))
     return RobotState(q=q, v=v)
+
+
+class OriginalProxQpSolver:
+    """The ProxSuite adapter as it was before the tick work, for the benchmark's "original" path:
+    ProxQP outer/inner caps 100/50, default eps_primal_inf (1e-4), every failed solve retried
+    from a cold start, C passed every tick, and a 5 ms wall-clock guard that rejects a slower
+    solution ("too_slow"). Returns qp_controller.solve.QpSolution like ProxQpSolver."""
+
+    def __init__(self) -> None:
+        self._qp = None
+        self._shape: tuple[int, int, int] | None = None
+
+    def _configure(self, problem: QpProblem) -> None:
+        import proxsuite  # noqa: PLC0415 (only the benchmark uses this class)
+
+        n, n_eq, n_in = problem.H.shape[0], problem.A.shape[0], problem.C.shape[0]
+        qp = proxsuite.proxqp.dense.QP(n, n_eq, n_in)
+        qp.settings.eps_abs = 1e-6
+        qp.settings.eps_rel = 0.0
+        qp.settings.max_iter = 100
+        qp.settings.max_iter_in = 50
+        qp.settings.verbose = False
+        qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        qp.init(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
+        self._qp = qp
+        self._shape = (n, n_eq, n_in)
+
+    def solve(self, problem: QpProblem):
+        """Solve ``problem`` the original way."""
+        import time  # noqa: PLC0415
+
+        from qp_controller.solve import QpSolution, translate_status  # noqa: PLC0415
+
+        start = time.perf_counter()
+        shape = (problem.H.shape[0], problem.A.shape[0], problem.C.shape[0])
+        if self._qp is None or self._shape != shape:
+            self._configure(problem)
+        else:
+            self._qp.update(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
+        self._qp.solve()
+        status = translate_status(self._qp.results.info.status)
+        if status != "solved":
+            self._configure(problem)
+            self._qp.solve()
+            status = translate_status(self._qp.results.info.status)
+        elapsed = time.perf_counter() - start
+        x = np.array(self._qp.results.x)
+        iterations = int(self._qp.results.info.iter)
+        if status == "solved" and not np.all(np.isfinite(x)):
+            status = "not_finite"
+        if status == "solved" and elapsed > 5e-3:
+            status = "too_slow"
+        found = status == "solved"
+        if not found:
+            x = np.zeros(problem.H.shape[0])
+            self._qp = None
+            self._shape = None
+        return QpSolution(found=found, status=status, x=x, iterations=iterations, solve_time_s=elapsed)
