@@ -10,6 +10,7 @@ the recorder last so the bag is finalised.
 """
 
 import argparse
+import os
 import signal
 import sys
 import threading
@@ -135,11 +136,11 @@ def build_graph(options: argparse.Namespace) -> list:
 
 
 def _child_environment() -> dict:
-    import os
-
     environment = dict(os.environ)
     # Children write into pipes; unbuffered output keeps their lines in step with each other.
     environment["PYTHONUNBUFFERED"] = "1"
+    # Nodes ask for SIGTERM when this process dies (ltl_locomotion.stop_signals).
+    environment["LTL_LAUNCH_PARENT_PID"] = str(os.getpid())
     # One BLAS/OpenMP thread per process: with several numeric processes on few cores, spinning
     # BLAS worker threads starve the 1 kHz lockstep (measured: ~150 ms ticks without this).
     for variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):

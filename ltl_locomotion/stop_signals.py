@@ -5,8 +5,14 @@ loading, worker clean-up), which turns a clean stop into a crash; a flag polled 
 loop stops at a point the node chooses.
 """
 
+import ctypes
+import os
 import signal
 import threading
+
+# Set by ltl_launch in each child's environment: the launcher's pid.
+LAUNCHER_PID_VARIABLE = "LTL_LAUNCH_PARENT_PID"
+_PR_SET_PDEATHSIG = 1
 
 
 def install_stop_handlers() -> threading.Event:
@@ -18,4 +24,20 @@ def install_stop_handlers() -> threading.Event:
 
     signal.signal(signal.SIGINT, _request_stop)
     signal.signal(signal.SIGTERM, _request_stop)
+    _stop_with_launcher(stop_requested)
     return stop_requested
+
+
+def _stop_with_launcher(stop_requested: threading.Event) -> None:
+    """Under ltl_launch, get SIGTERM when the launcher dies (even by SIGKILL): no orphaned graph."""
+    launcher_pid = os.environ.get(LAUNCHER_PID_VARIABLE)
+    if not launcher_pid:
+        return
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+    except (OSError, AttributeError):
+        return  # not Linux: the launcher's own shutdown path still stops us
+    # The launcher may have died before prctl took effect.
+    if os.getppid() != int(launcher_pid):
+        stop_requested.set()

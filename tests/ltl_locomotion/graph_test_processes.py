@@ -78,8 +78,14 @@ class LoggedProcess:
         return code
 
     def kill_tree(self) -> None:
-        """SIGKILL the process group (clean-up after a failed test)."""
+        """Stop the launcher with SIGINT (it stops its nodes), SIGKILL its group if it hangs."""
         if self.process.poll() is None:
+            self.process.send_signal(signal.SIGINT)
+            try:
+                self.process.wait(timeout=20)
+                return
+            except subprocess.TimeoutExpired:
+                pass
             try:
                 os.killpg(self.process.pid, signal.SIGKILL)
             except ProcessLookupError:

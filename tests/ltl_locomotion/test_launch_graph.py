@@ -92,3 +92,29 @@ def test_a_controller_that_stops_answering_ends_the_run_as_a_named_failure():
     assert code == 3, text
     assert "controller sent no command for 20 consecutive ticks (waited 0.02 s each" in text
     assert "required node sim_node exited with exit code 3" in text
+
+
+def test_nodes_do_not_outlive_a_launcher_killed_with_sigkill():
+    process = launcher(["--env", TEST_WORLD, "--nodes", "planner_node,task_monitor"], private_domain_id(6))
+    try:
+        pids = [int(process.wait_for_line(rf"process started with pid \[(\d+)\]: {name}", timeout_s=10).group(1))
+                for name in ("planner_node", "task_monitor")]
+        process.wait_for_line(PLANNER_READY, timeout_s=30)
+        process.process.kill()
+        process.wait(timeout_s=10)
+        deadline = time.monotonic() + 10.0
+        alive = pids
+        while alive and time.monotonic() < deadline:
+            time.sleep(0.1)
+            alive = [pid for pid in pids if _running(pid)]
+    finally:
+        process.kill_tree()
+    assert not alive, f"nodes {alive} survived their launcher"
+
+
+def _running(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().split(")")[-1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
