@@ -6,6 +6,7 @@ LOCAL_WORLD_ALIGNED (world axes, foot origin) and the drift J̇q̇ is the *class
 of the frame, which is what a point-contact no-slip constraint needs.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,16 +53,47 @@ class ModelTerms:
     joint_velocities_rad_s: np.ndarray
 
 
+def _quaternion_xyzw(rotation: list[list[float]]) -> tuple[float, float, float, float]:
+    """Unit quaternion (x, y, z, w) of a rotation matrix: Eigen's algorithm (as in
+    pin.Quaternion(R).normalize()), in plain floats because a 3x3 is too small for numpy calls
+    to pay off. Agrees with Pinocchio to 2.3e-16 (tests/qp_controller/test_tick_equivalence.py)."""
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = rotation
+    trace = m00 + m11 + m22
+    if trace > 0.0:
+        t = math.sqrt(trace + 1.0)
+        w = 0.5 * t
+        t = 0.5 / t
+        x, y, z = (m21 - m12) * t, (m02 - m20) * t, (m10 - m01) * t
+    else:
+        i = 1 if m11 > m00 else 0
+        if m22 > (m11 if i else m00):
+            i = 2
+        j, k = (i + 1) % 3, (i + 2) % 3
+        m = rotation
+        t = math.sqrt(m[i][i] - m[j][j] - m[k][k] + 1.0)
+        xyz = [0.0, 0.0, 0.0]
+        xyz[i] = 0.5 * t
+        t = 0.5 / t
+        w = (m[k][j] - m[j][k]) * t
+        xyz[j] = (m[j][i] + m[i][j]) * t
+        xyz[k] = (m[k][i] + m[i][k]) * t
+        x, y, z = xyz
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    return x / norm, y / norm, z / norm, w / norm
+
+
 def state_from_observation(robot: RobotModel, observation: Observation) -> RobotState:
     """Build Pinocchio's (q, v) from a ground-truth observation, mapping joints by name.
 
-    q and v are views of one buffer so that a single finiteness check covers both.
+    The base velocities are rotated into the base frame (world_R_base^T). Assembled as one list of
+    floats and one array (q and v are views of it) so that a single finiteness check covers both.
     """
     base = observation.base
     world_T_base = base.world_T_base
-    world_R_base = world_T_base[:3, :3]
-    quat = pin.Quaternion(world_R_base)
-    quat.normalize()
+    rotation = world_T_base[:3, :3].tolist()
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation
+    lx, ly, lz = base.linear_velocity_base_in_world.tolist()
+    ax, ay, az = base.angular_velocity_base_in_world.tolist()
     names = robot.joint_names
     positions, velocities = observation.joint_positions_rad, observation.joint_velocities_rad_s
     try:
@@ -69,16 +101,21 @@ def state_from_observation(robot: RobotModel, observation: Observation) -> Robot
         joints_v = [velocities[name] for name in names]
     except KeyError as missing:
         raise StateError("observation joint name", str(missing)) from missing
+    values = world_T_base[:3, 3].tolist()
+    values += _quaternion_xyzw(rotation)
+    values += joints_q
+    values += (
+        r00 * lx + r10 * ly + r20 * lz,
+        r01 * lx + r11 * ly + r21 * lz,
+        r02 * lx + r12 * ly + r22 * lz,
+        r00 * ax + r10 * ay + r20 * az,
+        r01 * ax + r11 * ay + r21 * az,
+        r02 * ax + r12 * ay + r22 * az,
+    )
+    values += joints_v
+    buffer = np.array(values, dtype=float)
     nq = 7 + len(names)
-    buffer = np.empty(nq + 6 + len(names))
     q, v = buffer[:nq], buffer[nq:]
-    q[:3] = world_T_base[:3, 3]
-    q[3:7] = quat.coeffs()
-    q[7:] = joints_q
-    # world_R_base.T @ x, written as x @ world_R_base: base-frame coordinates of a world vector.
-    np.matmul(base.linear_velocity_base_in_world, world_R_base, out=v[:3])
-    np.matmul(base.angular_velocity_base_in_world, world_R_base, out=v[3:6])
-    v[6:] = joints_v
     if not np.isfinite(buffer).all():
         raise StateError("robot state (q, v)", (q, v))
     return RobotState(q=q, v=v)

@@ -130,3 +130,18 @@ def test_build_qp_sees_a_changed_weight(robot):
     reference = build_qp_reference(robot, terms, references, QpWeights(posture=1e3))
     assert not np.allclose(default.H, heavier.H)
     _assert_close(heavier.H, reference.H, "H")
+
+
+@pytest.mark.parametrize(
+    "axis_angle",
+    [(0.0, 0.0, 0.0), (0.3, -0.2, 0.1), (3.1, 0.0, 0.0), (0.0, 3.0, 0.2), (0.1, 0.0, -3.1), (2.0, 2.0, 0.5)],
+)
+def test_base_quaternion_matches_pinocchio_on_every_branch(robot, axis_angle):
+    # Angles near pi make the trace negative, so each largest-diagonal branch is taken.
+    rng = np.random.default_rng(3)
+    observation = _random_observation(robot, rng)
+    observation.base.world_T_base[:3, :3] = pin.exp3(np.array(axis_angle))
+    expected = pin.Quaternion(observation.base.world_T_base[:3, :3])
+    expected.normalize()
+    q = state_from_observation(robot, observation).q
+    np.testing.assert_allclose(q[3:7], expected.coeffs(), rtol=0.0, atol=1e-15)
