@@ -239,6 +239,18 @@ class PlanningWorker:
             self._standby.kill()
 
 
+def _die_with_parent(parent_pid: int) -> None:
+    # Mid-search we do not read stdin, so EOF alone would let a worker outlive a SIGKILLed node.
+    import ctypes
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent_pid:
+        os._exit(0)
+
+
 def _limit_memory(memory_limit_mb: int) -> None:
     if memory_limit_mb <= 0:
         return
@@ -257,6 +269,7 @@ def worker_main(argv: list) -> int:
     frames_in = os.fdopen(0, "rb", buffering=0)
     # The parent stops us (kill, or EOF on stdin when it dies); a terminal Ctrl-C is its business.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with_parent(parent_pid=os.getppid())
     _limit_memory(memory_limit_mb)
 
     from ltl_planner.task_solver import TaskSolver
