@@ -48,7 +48,6 @@ class BddManager:
         self._formula = formula
         self._deadline = deadline
         self._timeout_s = timeout_s
-        self._steps = 0
 
     @property
     def num_nodes(self) -> int:
@@ -103,26 +102,59 @@ class BddManager:
         return self._ite_cache.get((f, g, h))
 
     def ite(self, f: int, g: int, h: int) -> int:
-        """If-then-else ``(f & g) | (!f & h)`` (Bryant's apply), without recursion."""
+        """If-then-else ``(f & g) | (!f & h)`` (Bryant's apply), without recursion.
+
+        The hot loop of the translation: the terminal cases and node creation
+        are inlined (a method call per step would double its cost).
+        """
         quick = self._terminal_case(f, g, h)
         if quick is not None:
             return quick
         var, low, high = self.var, self.low, self.high
         cache = self._ite_cache
+        unique = self._unique
         root = (f, g, h)
         stack = [root]
+        steps = 0
         while stack:
             key = stack[-1]
             if key in cache:
                 stack.pop()
                 continue
             f, g, h = key
-            v = min(var[f], var[g], var[h])
-            f0, f1 = (low[f], high[f]) if var[f] == v else (f, f)
-            g0, g1 = (low[g], high[g]) if var[g] == v else (g, g)
-            h0, h1 = (low[h], high[h]) if var[h] == v else (h, h)
-            r0 = self._terminal_case(f0, g0, h0)
-            r1 = self._terminal_case(f1, g1, h1)
+            vf, vg, vh = var[f], var[g], var[h]
+            v = vf if vf < vg else vg
+            if vh < v:
+                v = vh
+            if vf == v:
+                f0, f1 = low[f], high[f]
+            else:
+                f0 = f1 = f
+            if vg == v:
+                g0, g1 = low[g], high[g]
+            else:
+                g0 = g1 = g
+            if vh == v:
+                h0, h1 = low[h], high[h]
+            else:
+                h0 = h1 = h
+            # Terminal cases of both cofactors, as in _terminal_case.
+            if f0 == TRUE or g0 == h0:
+                r0 = g0
+            elif f0 == FALSE:
+                r0 = h0
+            elif g0 == TRUE and h0 == FALSE:
+                r0 = f0
+            else:
+                r0 = cache.get((f0, g0, h0))
+            if f1 == TRUE or g1 == h1:
+                r1 = g1
+            elif f1 == FALSE:
+                r1 = h1
+            elif g1 == TRUE and h1 == FALSE:
+                r1 = f1
+            else:
+                r1 = cache.get((f1, g1, h1))
             if r0 is None or r1 is None:
                 if r0 is None:
                     stack.append((f0, g0, h0))
@@ -130,9 +162,16 @@ class BddManager:
                     stack.append((f1, g1, h1))
                 continue
             stack.pop()
-            cache[key] = self.node(v, r0, r1)
-            self._steps += 1
-            if self._steps % _DEADLINE_STRIDE == 0:
+            if r0 == r1:
+                cache[key] = r0
+                continue
+            node_key = (v, r0, r1)
+            u = unique.get(node_key)
+            if u is None:
+                u = self.node(v, r0, r1)
+            cache[key] = u
+            steps += 1
+            if steps % _DEADLINE_STRIDE == 0:
                 self.check_deadline()
         return cache[root]
 
