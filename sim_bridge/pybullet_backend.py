@@ -25,15 +25,14 @@ FOOT_LINK_NAMES = ("left_foot", "right_foot")
 GRAVITY_M_S2 = 9.81
 
 
-def _quat_to_matrix(quat_xyzw: tuple[float, ...]) -> np.ndarray:
+def _quat_to_rows(quat_xyzw: tuple[float, ...]) -> tuple[tuple[float, float, float], ...]:
     x, y, z, w = quat_xyzw
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
+    return (
+        (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+        (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+        (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)),
     )
+
 
 
 class PyBulletBackend(SimBackend):
@@ -180,44 +179,59 @@ class PyBulletBackend(SimBackend):
             self._closed = True
 
     def _observe(self) -> Observation:
-        client = self._client
-        position, quat = client.getBasePositionAndOrientation(self._robot)
-        linear, angular = client.getBaseVelocity(self._robot)
-        world_T_base = np.eye(4)
-        world_T_base[:3, :3] = _quat_to_matrix(quat)
-        world_T_base[:3, 3] = position
-        joint_states = client.getJointStates(self._robot, self._joint_ids)
-        positions = {name: state[0] for name, state in zip(self._joint_names, joint_states)}
-        velocities = {name: state[1] for name, state in zip(self._joint_names, joint_states)}
-        link_states = client.getLinkStates(self._robot, self._link_ids, computeLinkVelocity=1)
+        # Hot path (once per 1 ms tick): pybullet is called directly with the client id (the
+        # BulletClient wrapper builds a functools.partial per call), and the 3-vectors of the
+        # quaternion matrix and the contact forces are summed in plain floats; every value is
+        # computed with the same IEEE operations in the same order as before, so observations are
+        # bit-for-bit unchanged (tests/qp_controller/test_tick_observation.py).
+        client_id = self._client._client
+        robot = self._robot
+        position, quat = pybullet.getBasePositionAndOrientation(robot, physicsClientId=client_id)
+        linear, angular = pybullet.getBaseVelocity(robot, physicsClientId=client_id)
+        (r0, r1, r2) = _quat_to_rows(quat)
+        world_T_base = np.array(
+            [[*r0, position[0]], [*r1, position[1]], [*r2, position[2]], [0.0, 0.0, 0.0, 1.0]]
+        )
+        joint_states = pybullet.getJointStates(robot, self._joint_ids, physicsClientId=client_id)
+        names = self._joint_names
+        positions = {name: state[0] for name, state in zip(names, joint_states)}
+        velocities = {name: state[1] for name, state in zip(names, joint_states)}
+        link_states = pybullet.getLinkStates(robot, self._link_ids, computeLinkVelocity=1, physicsClientId=client_id)
         link_com = np.array([state[0] for state in link_states])
         link_com_velocity = np.array([state[6] for state in link_states])
         com = (self._base_mass * np.array(position) + self._link_masses @ link_com) / self._total_mass
         com_velocity = (self._base_mass * np.array(linear) + self._link_masses @ link_com_velocity) / self._total_mass
-        forces = {foot: np.zeros(3) for foot in FOOT_LINK_NAMES}
-        touching = {foot: False for foot in FOOT_LINK_NAMES}
+        foot_index = self._foot_index
+        forces = {foot: [0.0, 0.0, 0.0] for foot in foot_index}
+        touching = {foot: False for foot in foot_index}
         non_foot: set[str] = set()
-        foot_by_index = {index: foot for foot, index in self._foot_index.items()}
-        for point in client.getContactPoints(bodyA=self._robot):
-            if point[2] == self._robot:
+        foot_by_index = {index: foot for foot, index in foot_index.items()}
+        for point in pybullet.getContactPoints(bodyA=robot, physicsClientId=client_id):
+            if point[2] == robot:
                 continue
             link = point[3]
-            if link in foot_by_index:
-                foot = foot_by_index[link]
+            foot = foot_by_index.get(link)
+            if foot is not None:
                 touching[foot] = True
                 # Force on the robot: normal along normalOnB (B -> A) plus the two friction terms.
-                forces[foot] += (
-                    point[9] * np.array(point[7]) + point[10] * np.array(point[11]) + point[12] * np.array(point[13])
-                )
+                normal, normal_force = point[7], point[9]
+                friction_1, friction_1_dir = point[10], point[11]
+                friction_2, friction_2_dir = point[12], point[13]
+                total = forces[foot]
+                for axis in range(3):
+                    total[axis] += (
+                        normal_force * normal[axis] + friction_1 * friction_1_dir[axis]
+                    ) + friction_2 * friction_2_dir[axis]
             else:
                 non_foot.add(self._index_to_link[link])
-        feet = {}
-        for foot, index in self._foot_index.items():
-            feet[foot] = FootContact(
+        feet = {
+            foot: FootContact(
                 in_contact=touching[foot],
-                force_in_world=forces[foot],
+                force_in_world=np.array(forces[foot]),
                 position_in_world=np.array(link_states[index][4]),
             )
+            for foot, index in foot_index.items()
+        }
         return Observation(
             time_s=self._tick * self.time_step_s,
             tick=self._tick,
