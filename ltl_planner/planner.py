@@ -21,12 +21,15 @@ from ltl_planner.search.astar import astar
 from ltl_planner.search.heuristic import GridHeuristic
 from ltl_planner.search.lattice import Lattice
 from ltl_planner.search.successors import AutomatonRunner, SearchNode, SuccessorGenerator
+from ltl_planner.search.turn_bound import TurnBound
 
-HEURISTICS = ("none", "nearest", "levelset_euclidean", "product", "levelset")
+HEURISTICS = ("none", "nearest", "levelset_euclidean", "product", "levelset", "levelset_turn")
 # Eq. (18): R = diag(3.33, 0) on u = (delta psi, l), G = 0 on v.
 R_MATRIX = np.diag([3.33, 0.0])
 G_MATRIX = np.zeros((3, 3))
 LEFT, RIGHT = 0, 1
+# Heuristics that add the turning lower bound (search/turn_bound.py) to their distance bound.
+_WITH_TURN = ("levelset_turn",)
 
 
 @dataclass(frozen=True)
@@ -99,6 +102,7 @@ class PlanningProblem:
     library: PrimitiveLibrary
     sample_period_s: float
     build_time_s: float
+    turn: TurnBound = None
 
 
 def _translate(formula):
@@ -129,8 +133,15 @@ def build_problem(env, formula, scenario="scn1", sample_period_s: float = 0.02,
     # Largest distance between two CoM samples: fastest apex/switch speed times dt (orbits peak at zeta).
     vmax = _max_speed(env)
     grid = GridHeuristic(env, dfa, runner.table, heuristic_cell_m, vmax * sample_period_s)
+    turn = TurnBound(env, dfa, runner.table, _turn_cost_per_rad(env))
     return PlanningProblem(env, dfa, rules, runner, generator, grid, library, sample_period_s,
-                           time.perf_counter() - started)
+                           time.perf_counter() - started, turn)
+
+
+def _turn_cost_per_rad(env) -> float:
+    # R_00 dpsi^2 >= R_00 dpsi_min |dpsi| for every allowed non-zero dpsi (turn_bound.py).
+    nonzero = [abs(d) for d in env.keyframe_values.heading_change_rad if abs(d) > 0.0]
+    return float(R_MATRIX[0, 0]) * min(nonzero) if nonzero else 0.0
 
 
 def _max_speed(env) -> float:
@@ -184,8 +195,13 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
     elif not grid.reachable(start.q, start.x, start.y):
         result.reason = _infeasibility_reason(env, dfa)
     else:
+        turn = problem.turn if heuristic in _WITH_TURN else None
+
         def h(node):
-            return grid.value(heuristic, node.q, node.x, node.y)
+            value = grid.value(heuristic, node.q, node.x, node.y)
+            if turn is not None and value != math.inf:
+                value += turn.value(node.q, node.x, node.y, node.heading)
+            return value
 
         remaining = None if timeout_s is None else max(timeout_s - (time.perf_counter() - started), 0.0)
         outcome = astar(start, problem.generator, h, lattice=(lattice or Lattice()) if duplicate_detection else None,

@@ -31,6 +31,29 @@ class AutomatonRunner:
         self.sink = [dfa.is_sink(q) for q in range(dfa.num_states)]
         self.initial = dfa.initial
         self.accepting = [dfa.is_accepting(q) for q in range(dfa.num_states)]
+        self._power = {}
+
+    def run_runs(self, q: int, letters, lengths) -> int:
+        """State after reading ``lengths[i]`` copies of ``letters[i]`` in order, -1 on a sink.
+
+        Equal consecutive letters are read at once through h^n(q, m), memoised: the sequence
+        q, h(q, m), h(h(q, m), m), ... is eventually periodic, so this is exact. A sink is
+        absorbing (no accepting state is reachable from a successor of a state that has none),
+        so checking the state after each run finds every sink entered inside the run.
+        """
+        power, table = self._power, self.table
+        for m, n in zip(letters, lengths):
+            key = (q, m, n)
+            r = power.get(key)
+            if r is None:
+                r = q
+                for _ in range(n):
+                    r = table[r][m]
+                power[key] = r
+            q = r
+            if self.sink[q]:
+                return -1
+        return q
 
     def run(self, q: int, masks) -> int:
         """State after reading every mask, or -1 when a sink is entered (Alg. 1 line 8)."""
@@ -80,6 +103,15 @@ class SuccessorGenerator:
         self.polygon_regions = [(1 << i, r.shape) for i, p in enumerate(propositions)
                                 for r in env.regions_of(p) if not isinstance(r.shape, AxisBox)]
         self.max_rise = env.robot.max_step_rise_m
+        self._templates = {}
+        self.obstacle_boxes = [(b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1]) for b in boxes]
+        # (bit, bounding box, Polygon or None for an exact axis box) of every region of the formula.
+        self.region_tests = []
+        for i, p in enumerate(propositions):
+            for r in env.regions_of(p):
+                bb = r.shape.bounding_box
+                self.region_tests.append((1 << i, (bb.min_xy[0], bb.min_xy[1], bb.max_xy[0], bb.max_xy[1]),
+                                          None if isinstance(r.shape, AxisBox) else r.shape))
 
     def label_masks(self, xs, ys) -> np.ndarray:
         """Label bit masks at CoM samples (same semantics as Environment.label_masks, stacked)."""
@@ -118,14 +150,65 @@ class SuccessorGenerator:
             self._pattern_cache[actions] = groups
         return groups
 
+    def _template(self, node: SearchNode):
+        """Per (v0, z0, environment actions): the usable primitives and their samples, concatenated.
+
+        Primitives are invariant to the start pose (Sec. IV), so everything that does not depend on
+        (x, y, psi) is computed once here; an expansion then only rotates and translates one array.
+        """
+        actions = self.env.actions_at(node.x, node.y)
+        key = (node.v0, node.z0, actions)
+        template = self._templates.get(key)
+        if template is None:
+            groups = []
+            for (length, v1, z1, _), keyframes in self.keyframes(node).items():
+                primitive = self.library.get(node.v0, node.z0, keyframes[0])
+                if primitive is None:
+                    continue
+                variants = [(k, self.library.get(node.v0, node.z0, k)) for k in keyframes]
+                groups.append((length, v1, z1, primitive, variants))
+            if groups:
+                samples = np.concatenate([g[3].x for g in groups])
+                starts = np.cumsum([0] + [len(g[3].x) for g in groups])
+            else:
+                samples, starts = np.zeros(0), np.zeros(1, dtype=np.int64)
+            template = (groups, samples, starts)
+            self._templates[key] = template
+        return template
+
     def expand(self, node: SearchNode) -> list:
-        """Children (SearchNode) of ``node``: Alg. 1 lines 3-11."""
-        children = []
+        """Children (SearchNode) of ``node``: Alg. 1 lines 3-11, all primitives in one numpy pass."""
+        groups, samples, starts = self._template(node)
+        if not groups:
+            return []
         c, s = math.cos(node.heading), math.sin(node.heading)
         env = self.env
-        for (length, v1, z1, _), keyframes in self.keyframes(node).items():
-            primitive = self.library.get(node.v0, node.z0, keyframes[0])
-            if primitive is None:
+        xs = node.x + c * samples
+        ys = node.y + s * samples
+        x_lo, x_hi = float(xs.min()), float(xs.max())
+        y_lo, y_hi = float(ys.min()), float(ys.max())
+        bad = None
+        x0, y0, x1, y1 = self.inner
+        if x_lo < x0 or x_hi > x1 or y_lo < y0 or y_hi > y1:
+            bad = (xs < x0) | (xs > x1) | (ys < y0) | (ys > y1)
+        for ox0, oy0, ox1, oy1 in self.obstacle_boxes:
+            # Only obstacles meeting the samples' bounding box can be hit (most expansions: none).
+            if ox0 <= x_hi and x_lo <= ox1 and oy0 <= y_hi and y_lo <= oy1:
+                hit = (xs >= ox0) & (xs <= ox1) & (ys >= oy0) & (ys <= oy1)
+                bad = hit if bad is None else bad | hit
+        bad_group = None if bad is None else np.logical_or.reduceat(bad, starts[:-1])
+        masks = None
+        for bit, (rx0, ry0, rx1, ry1), polygon in self.region_tests:
+            if rx0 <= x_hi and x_lo <= rx1 and ry0 <= y_hi and y_lo <= ry1:
+                inside = polygon.contains(xs, ys) if polygon is not None else (
+                    (xs >= rx0) & (xs <= rx1) & (ys >= ry0) & (ys <= ry1))
+                if masks is None:
+                    masks = np.zeros(len(xs), dtype=np.int64)
+                masks[inside] |= bit
+        children = []
+        runner = self.runner
+        for gi, (length, v1, z1, primitive, variants) in enumerate(groups):
+            if bad_group is not None and bad_group[gi]:
                 continue
             nx, ny = node.x + length * c, node.y + length * s
             if not env.foot_placement_ok(nx, ny):
@@ -134,16 +217,23 @@ class SuccessorGenerator:
             rise = nz - node.z
             if abs(rise) > self.max_rise:
                 continue
-            xs = node.x + c * primitive.x
-            ys = node.y + s * primitive.x
-            if self.collides(xs, ys):
-                continue
-            q_end = self.runner.run(node.q, self.label_masks(xs, ys))
+            a, b = int(starts[gi]), int(starts[gi + 1])
+            if masks is None:
+                q_end = runner.run_runs(node.q, (0,), (b - a,))
+            else:
+                segment = masks[a:b]
+                cuts = np.flatnonzero(segment[1:] != segment[:-1]) + 1
+                if not len(cuts):
+                    q_end = runner.run_runs(node.q, (int(segment[0]),), (b - a,))
+                else:
+                    bounds = [0, *cuts.tolist(), b - a]
+                    letters = segment[bounds[:-1]].tolist()
+                    lengths = [bounds[i + 1] - bounds[i] for i in range(len(letters))]
+                    q_end = runner.run_runs(node.q, letters, lengths)
             if q_end < 0:
                 continue
-            for keyframe in keyframes:
-                primitive_k = self.library.get(node.v0, node.z0, keyframe)
-                cost_key = (primitive_k, round(rise, 9))
+            for keyframe, primitive_k in variants:
+                cost_key = (id(primitive_k), round(rise, 9))
                 cost = self._cost_cache.get(cost_key)
                 if cost is None:
                     cost = primitive_k.step_cost(rise, self.r_matrix, self.g_matrix)
