@@ -81,6 +81,11 @@ class ControllerConfig:
     safe_kd: float = 8.0
     time_step_s: float = 1e-3
     use_angular_momentum: bool = True
+    adapt_step_timing: bool = True
+    relative_placement: bool = False
+    timing_clamp_tolerance_m: float = 0.01
+    min_step_duration_s: float = 0.3
+    min_remaining_swing_s: float = 0.12
     placement_decay_per_step: float = 0.6
 
 
@@ -142,6 +147,7 @@ class WalkingController:
         self._step_index = 2
         self._plan_start_s = observation.time_s + self.config.stop_ticks * self.config.time_step_s
         self._step_start_s = 0.0
+        self._duration_override = None
         steps = plan.footsteps
         self._w = omega(plan.com_height_m)
         xy = np.array([s.position_in_world[:2] for s in steps])
@@ -339,7 +345,8 @@ class WalkingController:
     def _step_duration(self) -> float:
         steps = self._plan.footsteps
         k = self._step_index
-        return steps[k].touchdown_time_s - steps[k - 1].touchdown_time_s
+        planned = steps[k].touchdown_time_s - steps[k - 1].touchdown_time_s
+        return planned if self._duration_override is None else min(planned, self._duration_override)
 
     def _duration_after(self, k: int) -> float:
         steps = self._plan.footsteps
@@ -358,6 +365,7 @@ class WalkingController:
     def _begin_single_support(self, t: float) -> None:
         self._phase = diag.PHASE_SINGLE_SUPPORT_LEFT if self._stance_foot == FEET[0] else diag.PHASE_SINGLE_SUPPORT_RIGHT
         self._step_start_s = t
+        self._duration_override = None
         self._swing_start = self._other_position.copy()
         self._swing_target = np.array(self._plan.footsteps[self._step_index].position_in_world, dtype=float)
 
@@ -369,12 +377,10 @@ class WalkingController:
         elapsed = t - self._step_start_s
         if elapsed / duration < cfg.swing_target_freeze_phase:
             nominal = np.array(steps[k].position_in_world, dtype=float)
-            predicted = predict_dcm(self._stance_position[:2], dcm, duration - elapsed, self._w_now)
-            self._debug_prediction = (elapsed / duration, predicted)
-            next_duration = self._duration_after(k)
-            gain = offset_decay_gain(self._w, next_duration, cfg.placement_decay_per_step)
-            target = nominal[:2] + gain * (predicted - self._nominal_dcm[k])
-            xy = clamp_to_reach(target, self._stance_position[:2], steps[k].heading_rad, swing_foot == FEET[0], cfg.placement)
+            xy, clamped_m = self._placement(swing_foot, dcm, duration - elapsed)
+            if cfg.adapt_step_timing and clamped_m > cfg.timing_clamp_tolerance_m:
+                duration = self._shorten_step(swing_foot, dcm, elapsed, duration)
+                xy, _ = self._placement(swing_foot, dcm, duration - elapsed)
             if self._plan.terrain_height_m is not None:
                 xy = keep_on_level(nominal[:2], xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m)
             self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
@@ -389,6 +395,50 @@ class WalkingController:
             velocity_ref - velocity
         )
         return accel, float(np.linalg.norm(sample.position_in_world - position))
+
+    def _placement(self, swing_foot: str, dcm: np.ndarray, remaining_s: float) -> tuple[np.ndarray, float]:
+        """Step-to-step law (foot_placement module) for a touchdown ``remaining_s`` from now:
+        the reachable target xy [m] and how far the reach box moved it [m]."""
+        cfg = self.config
+        steps = self._plan.footsteps
+        k = self._step_index
+        stance = self._stance_position[:2]
+        predicted = predict_dcm(stance, dcm, remaining_s, self._w_now)
+        gain = offset_decay_gain(self._w, self._duration_after(k), cfg.placement_decay_per_step)
+        if cfg.relative_placement:
+            # Nominal step u* and touchdown DCM offset b* relative to the stance foot: the law then
+            # follows the plan's step pattern from where the robot is instead of the plan's absolute
+            # footholds (measured worse on turns30, kept as an option).
+            planned_stance = np.asarray(steps[k - 1].position_in_world[:2], dtype=float)
+            step = np.asarray(steps[k].position_in_world[:2], dtype=float) - planned_stance
+            offset = self._nominal_dcm[k] - planned_stance
+            target = stance + step + gain * (predicted - (stance + offset))
+        else:
+            target = np.asarray(steps[k].position_in_world[:2], dtype=float) + gain * (predicted - self._nominal_dcm[k])
+        xy = clamp_to_reach(target, self._stance_position[:2], steps[k].heading_rad, swing_foot == FEET[0], cfg.placement)
+        return xy, float(np.linalg.norm(xy - target))
+
+    def _shorten_step(self, swing_foot: str, dcm: np.ndarray, elapsed_s: float, duration_s: float) -> float:
+        """Step-timing adaptation: when the placement for the scheduled touchdown is out of reach,
+        touch down earlier, at the latest time (bisection) whose placement is within reach, no
+        earlier than ``min_step_duration_s`` and ``min_remaining_swing_s`` from now. Returns the
+        new step duration [s] (it only ever shrinks within a step)."""
+        cfg = self.config
+        earliest = max(cfg.min_step_duration_s, elapsed_s + cfg.min_remaining_swing_s)
+        if earliest >= duration_s:
+            return duration_s
+        low, high = earliest, duration_s
+        if self._placement(swing_foot, dcm, low - elapsed_s)[1] > cfg.timing_clamp_tolerance_m:
+            high = low
+        else:
+            for _ in range(8):
+                middle = 0.5 * (low + high)
+                if self._placement(swing_foot, dcm, middle - elapsed_s)[1] > cfg.timing_clamp_tolerance_m:
+                    high = middle
+                else:
+                    low = middle
+        self._duration_override = low if high > low else high
+        return self._step_duration()
 
     def _touchdown(self, terms: ModelTerms, swing_foot: str, t: float) -> None:
         steps = self._plan.footsteps
