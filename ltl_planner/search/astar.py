@@ -30,18 +30,18 @@ def astar(start, generator, heuristic, lattice=None, timeout_s=None, max_expansi
     h0 = heuristic(start)
     if h0 == float("inf"):
         return SearchOutcome("infeasible", None, 0, 1, "the start state cannot reach acceptance")
-    open_heap = [(h0, -start.g, next(counter), start)]
+    key_of = None if lattice is None else lattice.key_function()
+    open_heap = [(h0, -start.g, next(counter), start, None if key_of is None else key_of(start))]
     best_g = {}
     closed = set()
     if lattice is not None:
-        best_g[_key(lattice, start)] = start.g
+        best_g[open_heap[0][4]] = start.g
     runner = generator.runner
     expanded = 0
     generated = 1
     while open_heap:
-        _, _, _, node = heapq.heappop(open_heap)
-        if lattice is not None:
-            key = _key(lattice, node)
+        _, _, _, node, key = heapq.heappop(open_heap)
+        if key is not None:
             if key in closed:
                 continue
             closed.add(key)
@@ -57,8 +57,9 @@ def astar(start, generator, heuristic, lattice=None, timeout_s=None, max_expansi
             return SearchOutcome("budget", None, expanded - 1, generated,
                                  f"node budget of {max_expansions} expansions exhausted")
         for child in generator.expand(node):
-            if lattice is not None:
-                key = _key(lattice, child)
+            key = None
+            if key_of is not None:
+                key = key_of(child)
                 if key in closed or best_g.get(key, float("inf")) <= child.g:
                     continue
                 best_g[key] = child.g
@@ -66,10 +67,7 @@ def astar(start, generator, heuristic, lattice=None, timeout_s=None, max_expansi
             if h == float("inf"):
                 continue
             generated += 1
-            heapq.heappush(open_heap, (child.g + h, -child.g, next(counter), child))
+            heapq.heappush(open_heap, (child.g + h, -child.g, next(counter), child, key))
     return SearchOutcome("infeasible", None, expanded, generated,
                          "search space exhausted: no sequence of motion primitives satisfies the task")
 
-
-def _key(lattice, node):
-    return lattice.key(node.q, node.x, node.y, node.heading, node.v0, node.z0)

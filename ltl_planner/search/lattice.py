@@ -24,3 +24,15 @@ class Lattice:
         return (q, round(x / self.position_m), round(y / self.position_m),
                 round(wrapped / self.heading_rad) % max(1, round(2 * math.pi / self.heading_rad)),
                 v0_mps, z0_m)
+
+    def key_function(self):
+        """key() of a SearchNode as one closure with the constants hoisted (called per generated node)."""
+        inv_p, inv_h = 1.0 / self.position_m, 1.0 / self.heading_rad
+        bins = max(1, round(2 * math.pi / self.heading_rad))
+        two_pi, remainder = 2.0 * math.pi, math.remainder
+
+        def key_of(node) -> tuple:
+            return (node.q, round(node.x * inv_p), round(node.y * inv_p),
+                    round(remainder(node.heading, two_pi) * inv_h) % bins, node.v0, node.z0)
+
+        return key_of

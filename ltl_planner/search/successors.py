@@ -5,6 +5,7 @@ import math
 import numpy as np
 
 from ltl_planner.environment.geometry import AxisBox
+from ltl_planner.search.foot_grid import FootGrid
 
 
 class SearchNode:
@@ -104,6 +105,7 @@ class SuccessorGenerator:
                                 for r in env.regions_of(p) if not isinstance(r.shape, AxisBox)]
         self.max_rise = env.robot.max_step_rise_m
         self._templates = {}
+        self.feet = FootGrid(env)
         self.obstacle_boxes = [(b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1]) for b in boxes]
         # (bit, bounding box, Polygon or None for an exact axis box) of every region of the formula.
         self.region_tests = []
@@ -207,13 +209,14 @@ class SuccessorGenerator:
                 masks[inside] |= bit
         children = []
         runner = self.runner
+        foot_height = self.feet.foot_height
         for gi, (length, v1, z1, primitive, variants) in enumerate(groups):
             if bad_group is not None and bad_group[gi]:
                 continue
             nx, ny = node.x + length * c, node.y + length * s
-            if not env.foot_placement_ok(nx, ny):
+            nz = foot_height(nx, ny)
+            if nz is None:
                 continue
-            nz = env.terrain.height_scalar(nx, ny)
             rise = nz - node.z
             if abs(rise) > self.max_rise:
                 continue
