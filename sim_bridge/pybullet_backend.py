@@ -34,7 +34,6 @@ def _quat_to_rows(quat_xyzw: tuple[float, ...]) -> tuple[tuple[float, float, flo
     )
 
 
-
 class PyBulletBackend(SimBackend):
     """Real PyBullet simulation. DIRECT (headless) by default; ``gui=True`` opens a viewer."""
 
