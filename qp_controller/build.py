@@ -172,14 +172,19 @@ def cached_qp_structure(
     ):
         return last[4]
     key = (id(robot), weights, friction_coefficient, max_normal_force_n)
-    entry = _STRUCTURES.get(key)
+    try:
+        entry = _STRUCTURES.get(key)
+    except TypeError:
+        # Weights holding arrays are not hashable: cache only as the last structure.
+        entry, key = None, None
     if entry is not None and entry[0] is robot:
         structure = entry[1]
     else:
         structure = qp_structure(robot, weights, friction_coefficient, max_normal_force_n)
-        if len(_STRUCTURES) >= _MAX_CACHED_STRUCTURES:
-            _STRUCTURES.clear()
-        _STRUCTURES[key] = (robot, structure)
+        if key is not None:
+            if len(_STRUCTURES) >= _MAX_CACHED_STRUCTURES:
+                _STRUCTURES.clear()
+            _STRUCTURES[key] = (robot, structure)
     _LAST_STRUCTURE[0] = (robot, weights, friction_coefficient, max_normal_force_n, structure)
     return structure
 

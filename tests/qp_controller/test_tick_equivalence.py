@@ -145,3 +145,16 @@ def test_base_quaternion_matches_pinocchio_on_every_branch(robot, axis_angle):
     expected.normalize()
     q = state_from_observation(robot, observation).q
     np.testing.assert_allclose(q[3:7], expected.coeffs(), rtol=0.0, atol=1e-15)
+
+
+def test_build_qp_accepts_unhashable_array_weights(robot):
+    rng = np.random.default_rng(11)
+    terms = compute_model_terms(
+        robot, robot.model.createData(), state_from_observation(robot, _random_observation(robot, rng))
+    )
+    references = _random_references(robot, rng, 1)
+    weights = QpWeights(com=np.array([1e2, 1e2, 1e5]))
+    fast = build_qp(robot, terms, references, weights)
+    reference = build_qp_reference(robot, terms, references, weights)
+    for name in ("H", "g"):
+        _assert_close(getattr(fast, name), getattr(reference, name), name)
