@@ -7,6 +7,7 @@
 See docs/automaton.md for the syntax, the finite-trace semantics and the limits.
 """
 
+from ltl_planner.automaton.bdd import MAX_BDD_NODES
 from ltl_planner.automaton.dfa import Dfa
 from ltl_planner.automaton.exceptions import (
     AutomatonError,
@@ -29,6 +30,7 @@ __all__ = [
     "DEFAULT_TIMEOUT_S",
     "Dfa",
     "LtlSyntaxError",
+    "MAX_BDD_NODES",
     "MAX_EXPLORED_STATES",
     "MAX_FORMULA_LENGTH",
     "MAX_NESTING_DEPTH",

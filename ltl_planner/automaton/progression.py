@@ -27,6 +27,15 @@ on the letter variables gives the successor for each of the 2^|AP| letters
 without enumerating them one by one.  A state is accepting iff it holds on the
 empty rest: N false, every ``Y_f`` true (end-of-trace rules: X, G, R, W true;
 X[!], F, U, M false).  The initial state is ``N & Y_phi``, never accepting.
+
+BDD canonicity identifies equal Boolean functions, not equal languages:
+``Y_{a U b} & Y_b`` and ``Y_b`` are different functions yet, since b implies
+a U b, the same obligation.  Every state is therefore conjoined with the
+valid clauses ``!Y_f | Y_g`` for the obligation pairs with f => g
+(:mod:`ltl_planner.automaton.implication`), which makes such states one BDD;
+on nested U/R formulas this cuts the explored states several-fold (a complete
+depth-5 U/R tree: 1205 -> 192, minimal 86).  Minimisation (minimize.py) then
+merges whatever language-equivalent states remain.
 """
 
 import time
