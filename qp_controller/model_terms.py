@@ -139,10 +139,12 @@ def compute_model_terms(robot: RobotModel, data: pin.Data, state: RobotState) ->
     feet_p, feet_v, feet_j, feet_a = {}, {}, {}, {}
     frame = pin.LOCAL_WORLD_ALIGNED
     oMf = data.oMf
+    # Copies, not views: data is overwritten next tick, and ``Motion.linear`` of the temporary
+    # Motion is a view that does not keep the Motion alive (owndata False, base None).
     for foot, frame_id in robot.foot_frame_ids.items():
         feet_p[foot] = oMf[frame_id].translation.copy()
-        feet_v[foot] = pin.getFrameVelocity(model, data, frame_id, frame).linear
-        feet_a[foot] = pin.getFrameClassicalAcceleration(model, data, frame_id, frame).linear
+        feet_v[foot] = pin.getFrameVelocity(model, data, frame_id, frame).linear.copy()
+        feet_a[foot] = pin.getFrameClassicalAcceleration(model, data, frame_id, frame).linear.copy()
         feet_j[foot] = pin.getFrameJacobian(model, data, frame_id, frame)[:3]
     return ModelTerms(
         mass_matrix=data.M.copy(),

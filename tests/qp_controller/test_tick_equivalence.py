@@ -158,3 +158,31 @@ def test_build_qp_accepts_unhashable_array_weights(robot):
     reference = build_qp_reference(robot, terms, references, weights)
     for name in ("H", "g"):
         _assert_close(getattr(fast, name), getattr(reference, name), name)
+
+
+def _owns_its_memory(array: np.ndarray) -> bool:
+    # An array that neither owns its buffer nor references the owner would dangle once a
+    # temporary Pinocchio object (e.g. the Motion behind Motion.linear) is freed.
+    while not array.flags.owndata:
+        if not isinstance(array.base, np.ndarray):
+            return False
+        array = array.base
+    return True
+
+
+def test_model_terms_never_alias_pinocchio_data_or_temporaries(robot):
+    rng = np.random.default_rng(5)
+    data = robot.model.createData()
+    state = state_from_observation(robot, _random_observation(robot, rng))
+    terms = compute_model_terms(robot, data, state)
+    snapshot = {}
+    for field in terms.__dataclass_fields__:
+        value = getattr(terms, field)
+        for key, array in (value.items() if isinstance(value, dict) else [(None, value)]):
+            assert _owns_its_memory(array), (field, key)
+            snapshot[(field, key)] = array.copy()
+    # A second tick on the same data must not change the first tick's terms.
+    compute_model_terms(robot, data, state_from_observation(robot, _random_observation(robot, rng)))
+    for (field, key), expected in snapshot.items():
+        value = getattr(terms, field)
+        assert np.array_equal(value[key] if key is not None else value, expected), (field, key)
