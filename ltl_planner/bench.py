@@ -39,8 +39,10 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="bench", help="output folder (default bench/)")
     parser.add_argument("--timeout-s", type=float, default=120.0, help="per-case search limit [s]")
-    parser.add_argument("--baseline-budget", type=int, default=20000,
+    parser.add_argument("--baseline-budget", type=int, default=200000,
                         help="node budget of the paper-faithful baseline (expansions)")
+    parser.add_argument("--baseline-time-s", type=float, default=10.0,
+                        help="time budget of the paper-faithful baseline per case [s]")
     parser.add_argument("--uniform-timeout-s", type=float, default=120.0,
                         help="limit of the uniform-cost optimum runs on env1 [s]")
     parser.add_argument("--envs", default="env1,env2,env3")
@@ -58,9 +60,11 @@ def main(argv=None) -> int:
                                          PAPER.get((env_name, scenario, task), (None,) * 3)))}
                 if ours.status == "succeeded" and not args.skip_baseline:
                     base = plan(env, tasks[task], scenario=scenario, heuristic="nearest", duplicate_detection=False,
-                                max_expansions=args.baseline_budget, timeout_s=args.timeout_s)
+                                max_expansions=args.baseline_budget, timeout_s=args.baseline_time_s)
                     row["baseline"] = _row(base)
                     row["baseline"]["budget_exhausted"] = base.status != "succeeded"
+                    row["baseline"]["exhausted"] = ("" if base.status == "succeeded" else
+                                                    "nodes" if "budget" in base.reason else "time")
                 if env_name == "env1" and ours.status == "succeeded":
                     uniform = plan(env, tasks[task], scenario=scenario, heuristic="none",
                                    timeout_s=args.uniform_timeout_s)
@@ -70,7 +74,8 @@ def main(argv=None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     meta = {"machine": platform.processor() or platform.machine(), "python": platform.python_version(),
-            "date": time.strftime("%Y-%m-%d %H:%M"), "baseline_budget": args.baseline_budget}
+            "date": time.strftime("%Y-%m-%d %H:%M"), "baseline_budget": args.baseline_budget,
+            "baseline_time_s": args.baseline_time_s}
     (out / "table1.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1, default=str))
     (out / "table1.md").write_text(_markdown(rows, meta))
     total = sum(r["ours"]["planning_time_s"] for r in rows)
@@ -107,8 +112,8 @@ def _markdown(rows, meta) -> str:
         f"{meta['python']}). Paper numbers are from its Table I (other machine, other environments: "
         f"the paper gives no coordinates, so costs are not comparable in absolute value). Baseline = "
         f"paper-faithful A* (nearest-set heuristic, no duplicate detection) with a budget of "
-        f"{meta['baseline_budget']} expansions, same machine, same run; where it exhausts the budget the "
-        f"ratios are lower bounds (marked >=).",
+        f"{meta['baseline_budget']} expansions and {meta['baseline_time_s']} s per case, same machine, same "
+        f"run; where it exhausts a budget (N = nodes, T = time) the ratios are lower bounds (marked >=).",
         "",
         "| env | scn | task | cost | expanded | time [s] | paper cost | paper expanded | paper time [s] "
         "| baseline expanded | baseline time [s] | expansions ratio | speed-up | uniform-cost cost |",
@@ -120,7 +125,8 @@ def _markdown(rows, meta) -> str:
         ratio = speed = base_exp = base_time = "-"
         if b is not None:
             mark = ">=" if b["budget_exhausted"] else ""
-            base_exp = f"{mark}{b['expanded_nodes']}"
+            which = {"nodes": " (N)", "time": " (T)"}.get(b.get("exhausted", ""), "")
+            base_exp = f"{mark}{b['expanded_nodes']}{which}"
             base_time = f"{b['planning_time_s']:.2f}"
             ratio = f"{mark}{b['expanded_nodes'] / max(o['expanded_nodes'], 1):.2f}"
             speed = f"{mark}{b['planning_time_s'] / max(o['planning_time_s'], 1e-9):.2f}"
@@ -131,7 +137,41 @@ def _markdown(rows, meta) -> str:
             f"{_fmt(p['planning_time_s'])} | {base_exp} | {base_time} | {ratio} | {speed} | {uniform} |")
     total = sum(r["ours"]["planning_time_s"] for r in rows)
     lines += ["", f"Total planning time of the {len(rows)} cases: {total:.2f} s (paper: about 270 s).", ""]
+    lines += _targets(rows, total)
     return "\n".join(lines)
+
+
+def _targets(rows, total) -> list:
+    """The issue's targets, each checked against this run (met / NOT met, with the numbers)."""
+    def verdict(ok):
+        return "met" if ok else "NOT met"
+
+    feasible = [r for r in rows if r["ours"]["status"] == "succeeded"]
+    infeasible = [r for r in rows if r["ours"]["status"] == "infeasible"]
+    lines = ["Targets of issue 4 against this run:", "",
+             f"* all cases under 5 s together: {total:.2f} s, {verdict(total < 5.0)}"]
+    ratios = []
+    for r in feasible:
+        b = r.get("baseline")
+        if b is None:
+            continue
+        ratios.append((b["planning_time_s"] / max(r["ours"]["planning_time_s"], 1e-9),
+                       b["expanded_nodes"] / max(r["ours"]["expanded_nodes"], 1), b["budget_exhausted"]))
+    if ratios:
+        worst_t, worst_e = min(t for t, _, _ in ratios), min(e for _, e, _ in ratios)
+        bound = " (lower bounds: the baseline exhausted its budget)" if all(x for _, _, x in ratios) else ""
+        lines.append(f"* >= 20x faster than the baseline: smallest ratio {worst_t:.2f}{bound}, {verdict(worst_t >= 20)}")
+        lines.append(f"* >= 10x fewer expansions: smallest ratio {worst_e:.2f}{bound}, {verdict(worst_e >= 10)}")
+    if infeasible:
+        slowest = max(r["ours"]["planning_time_s"] for r in infeasible)
+        lines.append(f"* infeasible cases under 50 ms: slowest {1000 * slowest:.1f} ms, {verdict(slowest < 0.05)}")
+    gaps = [(r["ours"]["cost"] / r["uniform_cost"]["cost"] - 1.0) for r in feasible
+            if r.get("uniform_cost", {}).get("status") == "succeeded"]
+    if gaps:
+        worst = max(abs(g) for g in gaps)
+        text = ", ".join(f"{100 * g:+.2f} %" for g in gaps)
+        lines.append(f"* cost within 1 % of uniform cost on the same lattice (env1): {text}, {verdict(worst <= 0.01)}")
+    return lines + [""]
 
 
 if __name__ == "__main__":
