@@ -8,8 +8,9 @@ float64 qp_solve_time_s
 float64 tick_compute_time_s
 # Solver iterations used by the solve [-].
 uint32 qp_iterations
-# Solver status translated by the adapter: "solved", "max_iterations", "primal_infeasible",
-# "dual_infeasible", "not_finite", "not_run".
+# Solver status translated by the adapter (qp_controller/solve.py): "solved", "max_iterations",
+# "primal_infeasible", "dual_infeasible", "not_run", "not_finite" (NaN/inf in the problem or the
+# solution), "solver_error" (ProxSuite raised).
 string solver_status
 # True when the torques sent this tick are the documented safe command instead of the QP solution.
 bool safe_command_active
