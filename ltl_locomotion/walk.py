@@ -44,6 +44,7 @@ class WalkResult:
     scenario: str
     steps_planned: int
     steps_completed: int
+    balance_steps: int
     fell: bool
     fall_detail: str
     com_rms_m: float
@@ -153,6 +154,7 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
         scenario=scenario.name,
         steps_planned=plan.step_count,
         steps_completed=controller.steps_completed,
+        balance_steps=controller.balance_steps_taken,
         fell=fell,
         fall_detail=detail,
         com_rms_m=float(np.sqrt(np.mean(np.square(com_errors)))) if com_errors else float("nan"),

@@ -27,8 +27,12 @@ def _foot_xyz(x: float, y: float, z: float, heading_rad: float, foot: str) -> np
     return np.array([x, y, z]) + side * 0.5 * STEP_WIDTH_M * left + np.array([0.0, 0.0, FOOT_RADIUS_M])
 
 
-def walking_plan_from_result(result, environment) -> WalkingPlan:
-    """WalkingPlan (qp_controller.plan) for a succeeded ``PlanResult`` on ``environment``."""
+def walking_plan_from_result(result, environment, time_scale: float = 1.0) -> WalkingPlan:
+    """WalkingPlan (qp_controller.plan) for a succeeded ``PlanResult`` on ``environment``.
+
+    ``time_scale`` < 1 replays the same footsteps and CoM path faster (times multiplied by it,
+    velocities divided by it); 1 keeps the planner's timing.
+    """
     steps = result.steps
     offset = INITIAL_DOUBLE_SUPPORT_S
     first_foot = FEET[steps[0].foot]
@@ -41,7 +45,7 @@ def walking_plan_from_result(result, environment) -> WalkingPlan:
     for k in range(1, len(result.footsteps)):
         x, y, z, heading = result.footsteps[k]
         foot = FEET[steps[k].foot] if k < len(steps) else (FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0])
-        touchdown = offset + float(steps[k - 1].switch_time_s)
+        touchdown = offset + time_scale * float(steps[k - 1].switch_time_s)
         footsteps.append(Footstep(foot, _foot_xyz(x, y, z, heading, foot), float(heading), touchdown))
     com = np.array(result.com, dtype=float)
     stance_z = np.array([result.footsteps[min(int(i), len(result.footsteps) - 1)][2] for i in result.com_step_index])
@@ -50,13 +54,14 @@ def walking_plan_from_result(result, environment) -> WalkingPlan:
     lead_in = _com_samples(footsteps, com_height_m)
     lead_in = lead_in[lead_in[:, 0] < offset]
     planned = com.copy()
-    planned[:, 0] += offset
+    planned[:, 0] = offset + time_scale * planned[:, 0]
+    planned[:, 4:7] /= time_scale
     samples = np.vstack([lead_in, planned])
     return WalkingPlan(tuple(footsteps), samples, com_height_m=com_height_m,
                        terrain_height_m=environment.terrain.height_scalar)
 
 
-def env1_scenario(task: str = "phi1", scenario: str = "scn1"):
+def env1_scenario(task: str = "phi1", scenario: str = "scn1", time_scale: float = 1.0):
     """Plan φ1 on env1 with the planner and wrap it as an ltl_walk Scenario."""
     from ltl_locomotion.walk import Scenario  # noqa: PLC0415 (walk imports this module lazily)
     from ltl_planner.environment import Environment  # noqa: PLC0415
@@ -72,4 +77,4 @@ def env1_scenario(task: str = "phi1", scenario: str = "scn1"):
             f"the planner did not find an env1 plan for {task} ({result.status}: {result.reason}); "
             "fix the planner or the task before walking it"
         )
-    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment))
+    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment, time_scale))

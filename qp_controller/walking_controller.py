@@ -17,7 +17,7 @@ the torque limits; zero torque when the measured state is not finite. Never NaN.
 """
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
@@ -38,7 +38,7 @@ from qp_controller.foot_placement import (
     predict_dcm,
 )
 from qp_controller.model_terms import ModelTerms, compute_model_terms, state_from_observation
-from qp_controller.plan import FEET, WalkingPlan
+from qp_controller.plan import FEET, Footstep, WalkingPlan
 from qp_controller.references import QpWeights, TaskReferences
 from qp_controller.robot_model import RobotModel
 from qp_controller.solve import ProxQpSolver, SolverSettings, solve_qp
@@ -83,10 +83,40 @@ class ControllerConfig:
     use_angular_momentum: bool = True
     adapt_step_timing: bool = True
     relative_placement: bool = False
+    balance_steps: int = 12
+    balance_step_duration_s: float = 0.4
+    placement_integral_gain: float = 0.0
+    prediction_bias_rate: float = 0.5
+    prediction_bias_max_m: float = 0.05
+    placement_integral_max_m: float = 0.3
     timing_clamp_tolerance_m: float = 0.01
     min_step_duration_s: float = 0.3
     min_remaining_swing_s: float = 0.12
     placement_decay_per_step: float = 0.6
+
+
+def _with_balance_steps(plan: WalkingPlan, count: int, duration_s: float) -> WalkingPlan:
+    """``plan`` followed by ``count`` steps in place beside the midpoint of its last two feet."""
+    if count <= 0:
+        return plan
+    steps = list(plan.footsteps)
+    last, before = steps[-1], steps[-2]
+    heading = last.heading_rad
+    middle = 0.5 * (np.asarray(last.position_in_world) + np.asarray(before.position_in_world))
+    half_width = 0.5 * float(np.linalg.norm((np.asarray(last.position_in_world) - np.asarray(before.position_in_world))[:2]
+                                             @ np.array([[-np.sin(heading)], [np.cos(heading)]])))
+    half_width = float(np.clip(half_width, 0.08, 0.15))
+    left = np.array([-np.sin(heading), np.cos(heading), 0.0])
+    time_s = last.touchdown_time_s
+    foot = last.foot
+    for _ in range(count):
+        foot = FEET[1] if foot == FEET[0] else FEET[0]
+        side = 1.0 if foot == FEET[0] else -1.0
+        position = middle + side * half_width * left
+        position[2] = last.position_in_world[2] if foot == last.foot else before.position_in_world[2]
+        time_s += duration_s
+        steps.append(Footstep(foot, position, heading, time_s))
+    return replace(plan, footsteps=tuple(steps))
 
 
 def _yaw_matrix(yaw: float) -> np.ndarray:
@@ -120,12 +150,23 @@ class WalkingController:
     @property
     def phase(self) -> str:
         """Current gait phase (one of the PHASE_* names in qp_controller.diagnostics)."""
+        return self._reported_phase()
+
+    def _reported_phase(self) -> str:
+        if self._plan is not None and self._phase not in (diag.PHASE_STOP, diag.PHASE_FALLEN):
+            if self._steps_completed >= self._planned_footsteps - 2:
+                return diag.PHASE_DONE
         return self._phase
 
     @property
     def steps_completed(self) -> int:
-        """Touchdowns completed since reset."""
-        return self._steps_completed
+        """Planned steps completed since reset (balance steps after the plan are not counted)."""
+        return min(self._steps_completed, self._planned_footsteps - 2)
+
+    @property
+    def balance_steps_taken(self) -> int:
+        """Steps in place taken after the plan's last footstep."""
+        return max(self._steps_completed - (self._planned_footsteps - 2), 0)
 
     @property
     def touchdown_positions_in_world(self) -> list[np.ndarray]:
@@ -133,7 +174,14 @@ class WalkingController:
         return list(self._touchdowns)
 
     def reset(self, plan: WalkingPlan, observation: Observation) -> None:
-        """Load ``plan`` and enter the stop state; plan time 0 is the end of the stop state."""
+        """Load ``plan`` and enter the stop state; plan time 0 is the end of the stop state.
+
+        After the plan's last footstep the controller keeps stepping in place (``balance_steps``
+        steps, then a capture): a point-footed biped cannot stand still, so stepping is how it
+        stays up once the plan is done. ``phase`` reports "done" from the last planned touchdown.
+        """
+        self._planned_footsteps = len(plan.footsteps)
+        plan = _with_balance_steps(plan, self.config.balance_steps, self.config.balance_step_duration_s)
         self._plan = plan
         self._phase = diag.PHASE_STOP
         self._stop_remaining = self.config.stop_ticks
@@ -148,6 +196,10 @@ class WalkingController:
         self._plan_start_s = observation.time_s + self.config.stop_ticks * self.config.time_step_s
         self._step_start_s = 0.0
         self._duration_override = None
+        self._dcm_error_integral = np.zeros(2)
+        self._prediction_bias = np.zeros(2)
+        self._last_prediction = None
+        self._dcm_now = np.zeros(2)
         steps = plan.footsteps
         self._w = omega(plan.com_height_m)
         xy = np.array([s.position_in_world[:2] for s in steps])
@@ -243,8 +295,8 @@ class WalkingController:
             swing_foot_error_m=swing_error,
             foot_placement_error_m=self._placement_errors[-1] if self._placement_errors else 0.0,
             step_index=self._step_index,
-            steps_completed=self._steps_completed,
-            phase=self._phase,
+            steps_completed=self.steps_completed,
+            phase=self._reported_phase(),
         )
 
     def _plan_time(self, observation: Observation) -> float:
@@ -403,7 +455,10 @@ class WalkingController:
         steps = self._plan.footsteps
         k = self._step_index
         stance = self._stance_position[:2]
-        predicted = predict_dcm(stance, dcm, remaining_s, self._w_now)
+        raw_prediction = predict_dcm(stance, dcm, remaining_s, self._w_now)
+        self._last_prediction = raw_prediction
+        # Remove the LIP prediction's measured bias (legs are not massless), learnt step to step.
+        predicted = raw_prediction - self._step_frame(k, swing_foot) @ self._prediction_bias
         gain = offset_decay_gain(self._w, self._duration_after(k), cfg.placement_decay_per_step)
         if cfg.relative_placement:
             # Nominal step u* and touchdown DCM offset b* relative to the stance foot: the law then
@@ -415,8 +470,38 @@ class WalkingController:
             target = stance + step + gain * (predicted - (stance + offset))
         else:
             target = np.asarray(steps[k].position_in_world[:2], dtype=float) + gain * (predicted - self._nominal_dcm[k])
+        target = target + self._integral_correction(k, swing_foot)
         xy = clamp_to_reach(target, self._stance_position[:2], steps[k].heading_rad, swing_foot == FEET[0], cfg.placement)
         return xy, float(np.linalg.norm(xy - target))
+
+    def _step_frame(self, k: int, foot: str) -> np.ndarray:
+        """2x2 world-from-step rotation whose y axis points to ``foot``'s outer side."""
+        heading = self._plan.footsteps[k].heading_rad
+        c, s = np.cos(heading), np.sin(heading)
+        side = 1.0 if foot == FEET[0] else -1.0
+        return np.array([[c, -s * side], [s, c * side]])
+
+    def _integral_correction(self, k: int, foot: str) -> np.ndarray:
+        """Step-to-step integral action: the accumulated touchdown DCM error (sagittal, and lateral
+        signed by side so that a too-wide or too-narrow gait accumulates) moves the foot the
+        same way. It removes the steady bias of the LIP prediction (legs are not massless) that
+        the proportional law alone leaves as a growing lag on long steps [m]."""
+        return self.config.placement_integral_gain * (self._step_frame(k, foot) @ self._dcm_error_integral)
+
+    def _learn_prediction_bias(self, k: int, foot: str) -> None:
+        """Low-pass estimate of (last prediction before the target froze) - (DCM at touchdown), in
+        the step frame with the lateral axis signed by side, clipped to ``prediction_bias_max_m``."""
+        if self._last_prediction is None or self.config.prediction_bias_rate <= 0.0:
+            return
+        sample = self._step_frame(k, foot).T @ (self._last_prediction - self._dcm_now)
+        rate, limit = self.config.prediction_bias_rate, self.config.prediction_bias_max_m
+        self._prediction_bias = np.clip((1.0 - rate) * self._prediction_bias + rate * sample, -limit, limit)
+        self._last_prediction = None
+
+    def _accumulate_dcm_error(self, k: int, foot: str) -> None:
+        error = self._dcm_now - self._nominal_dcm[k]
+        limit = self.config.placement_integral_max_m
+        self._dcm_error_integral = np.clip(self._dcm_error_integral + self._step_frame(k, foot).T @ error, -limit, limit)
 
     def _shorten_step(self, swing_foot: str, dcm: np.ndarray, elapsed_s: float, duration_s: float) -> float:
         """Step-timing adaptation: when the placement for the scheduled touchdown is out of reach,
@@ -446,6 +531,8 @@ class WalkingController:
         landed = terms.foot_positions_in_world[swing_foot].copy()
         self._touchdowns.append(landed)
         self._placement_errors.append(float(np.linalg.norm(landed - steps[k].position_in_world)))
+        self._accumulate_dcm_error(k, swing_foot)
+        self._learn_prediction_bias(k, swing_foot)
         self._steps_completed += 1
         self._com_height_start = float(terms.com_in_world[2] - landed[2])
         self._other_position = self._stance_position
