@@ -220,7 +220,7 @@ def main(argv: list | None = None) -> int:
 class _Watcher:
     """The LaunchWatchNode spinning in a thread of its own rclpy context."""
 
-    def __init__(self, initial_task: str | None):
+    def __init__(self, initial_task: str | None, readers: tuple):
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.signals import SignalHandlerOptions
@@ -230,7 +230,7 @@ class _Watcher:
         self._rclpy = rclpy
         # Our own SIGINT handler orders the shutdown; rclpy must not install one.
         rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
-        self.node = LaunchWatchNode(initial_task)
+        self.node = LaunchWatchNode(initial_task, readers)
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, name="ltl_launch-watch", daemon=True)
@@ -252,8 +252,25 @@ class _Watcher:
         self._thread.join(timeout=2.0)
 
 
+# With --record, the recorder must hear these before the task starts the run.
+RECORDED_BEFORE_START = (
+    "/task", "/clock", "/joint_states", "/sim/odom", "/sim/com", "/controller/effort", "/controller/diagnostics",
+    "/sim/diagnostics", "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/task/progress",
+)
+
+
 def _start_watcher(options: argparse.Namespace) -> _Watcher:
-    return _Watcher(options.task)
+    readers = [("/task", "planner_node")]
+    if options.record:
+        selected = options.nodes.split(",") if options.nodes else list(NODE_MODULES)
+        publishers = {
+            "/clock": "sim_node", "/joint_states": "sim_node", "/sim/odom": "sim_node", "/sim/com": "sim_node",
+            "/sim/diagnostics": "sim_node", "/controller/effort": "controller_node",
+            "/controller/diagnostics": "controller_node", "/task/progress": "task_monitor",
+        }
+        readers += [(topic, "recorder") for topic in RECORDED_BEFORE_START
+                    if publishers.get(topic, "planner_node") in selected or topic == "/task"]
+    return _Watcher(options.task, tuple(readers))
 
 
 if __name__ == "__main__":

@@ -9,7 +9,6 @@ from ltl_locomotion.run_outcome import RunObservation
 from ltl_locomotion_msgs.msg import FootstepPlan, PlannerStatus, SimDiagnostics, TaskProgress
 from std_msgs.msg import String
 
-PLANNER_NODE_NAME = "planner_node"
 STATUS_QOS = QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
@@ -18,8 +17,10 @@ STATUS_QOS = QoSProfile(
 class LaunchWatchNode(Node):
     """Collects a RunObservation from /sim/diagnostics, /planner/status, /task/progress, /plan/footsteps."""
 
-    def __init__(self, initial_task: str | None):
+    def __init__(self, initial_task: str | None, readers: tuple = (("/task", "planner_node"),)):
+        """``readers``: (topic, node name) subscriptions that must exist before the task is sent."""
         super().__init__("ltl_launch")
+        self._readers = tuple(readers)
         self._lock = threading.Lock()
         self._observation = RunObservation(task=initial_task or "")
         self._initial_task = initial_task
@@ -40,14 +41,18 @@ class LaunchWatchNode(Node):
         with self._lock:
             return RunObservation(**vars(self._observation))
 
-    def _planner_subscribed(self) -> bool:
-        # Not just any subscriber: the recorder subscribes to /task too, and earlier.
-        return any(
-            info.node_name == PLANNER_NODE_NAME for info in self.get_subscriptions_info_by_topic("/task")
-        )
+    def _readers_subscribed(self) -> bool:
+        # Named readers, not a subscriber count: the recorder may subscribe before the planner, and
+        # the planner before the recorder has discovered the lockstep topics, whose first ticks
+        # (and the task itself) the bag must hold.
+        for topic, node_name in self._readers:
+            if node_name not in {info.node_name for info in self.get_subscriptions_info_by_topic(topic)}:
+                return False
+        task_readers = sum(1 for topic, _ in self._readers if topic == "/task")
+        return self._task_publisher.get_subscription_count() >= task_readers
 
     def _send_initial_task(self) -> None:
-        if self._task_sent or not self._planner_subscribed():
+        if self._task_sent or not self._readers_subscribed():
             return
         self._task_publisher.publish(String(data=self._initial_task))
         self._task_sent = True

@@ -50,7 +50,7 @@ def main(argv: list | None = None) -> int:
         if message.state in FINAL_STATES:
             final.append(message)
 
-    status_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    status_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
     publisher = node.create_publisher(String, "/task", 10)
     # Transient local: even a `rejected` that comes back within a millisecond is not missed.
     subscription = node.create_subscription(PlannerStatus, "/planner/status", on_status, status_qos)

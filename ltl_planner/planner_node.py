@@ -21,14 +21,15 @@ from std_msgs.msg import String
 
 from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus
 from ltl_planner import messages
-from ltl_planner.plan_outcome import PLANNING, PREEMPTED, REJECTED, SUCCEEDED, PlanOutcome
+from ltl_planner.plan_outcome import PLANNING, REJECTED, SUCCEEDED, PlanOutcome
 from ltl_planner.planning_worker import PlanningJob, PlanningWorker, WorkerConfig
 from nav_msgs.msg import Path
 from visualization_msgs.msg import MarkerArray
 
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Status keeps a short history so a late `ltl_send_task` still sees the state sequence of its task.
-STATUS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Status keeps a history of 100: a burst of tasks (each answered twice) must not overwrite statuses a
+# reliable reader has not acknowledged yet, and a late `ltl_send_task` still sees its task's states.
+STATUS_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 TIMEOUT_CHECK_PERIOD_S = 0.1
 # How often the executor loop looks at the stop flag set by SIGINT/SIGTERM [s].
 STOP_POLL_PERIOD_S = 0.1
@@ -68,7 +69,6 @@ class PlannerNode(Node):
         )
 
         self._next_job_id = 1
-        self._latest_job_id = 0
         self._worker = PlanningWorker(
             WorkerConfig(
                 environment_path=str(environment_path),
@@ -89,7 +89,6 @@ class PlannerNode(Node):
         task = message.data
         job_id = self._next_job_id
         self._next_job_id += 1
-        self._latest_job_id = job_id
         if len(task) > self._max_task_chars:
             # Answered here, not in the worker: copying megabytes through the pipe is wasted work.
             shown = task[:40] + "..."
@@ -107,9 +106,8 @@ class PlannerNode(Node):
         self._worker.submit(PlanningJob(job_id, task), self._timeout_s)
 
     def _on_outcome(self, outcome: PlanOutcome) -> None:
-        # Runs in a worker reader thread; rclpy publishers are thread-safe.
-        if outcome.job_id != self._latest_job_id and outcome.state != PREEMPTED:
-            return  # an answer that raced with its preemption: the preempted status already went out
+        # Runs in a worker reader thread (rclpy publishers are thread-safe). The worker gives each
+        # job exactly one final outcome: its answer or `preempted`, whichever comes first.
         self._publish_outcome(outcome)
 
     def _publish_outcome(self, outcome: PlanOutcome) -> None:

@@ -5,9 +5,12 @@ node's executor; a process can be killed at once when a new task preempts the ru
 timeout passes; and a hostile task that exhausts memory or the stack kills only the worker
 (resident memory of the worker is capped by ``memory_limit_mb``), never the node.
 
-Protocol: the parent writes pickled PlanningJob objects to the child's stdin; the child writes
-pickled PlanOutcome objects to a private copy of its stdout (fd 1 is pointed at stderr so stray
-prints of library code cannot corrupt the stream). One job at a time per process.
+Protocol: the parent writes pickled PlanningJob and CancelJob frames to the child's stdin; the
+child writes one pickled PlanOutcome per job to a private copy of its stdout (fd 1 is pointed at
+stderr so stray prints of library code cannot corrupt the stream). Jobs run one at a time, in
+order. Preemption is cooperative first: a CancelJob makes the running A* stop at its next
+``should_stop`` poll, so a burst of tasks costs no process churn; a worker that does not finish the
+cancelled job within ``CANCEL_GRACE_S`` is killed and its queued jobs go to the warm standby.
 
 Run as ``python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURISTIC MEMORY_LIMIT_MB``.
 """
@@ -38,6 +41,18 @@ class PlanningJob:
 
     job_id: int
     task: str
+
+
+@dataclass(frozen=True)
+class CancelJob:
+    """Stop job ``job_id`` if it is running (its outcome is then discarded by the parent)."""
+
+    job_id: int
+
+
+# A cancelled job must end this soon (A* polls should_stop often; translation is bounded by the
+# automaton's limits), else its worker is killed [s].
+CANCEL_GRACE_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -85,14 +100,15 @@ def _read_frame(stream) -> object:
 
 
 class PlanningProcess:
-    """One worker process; ``submit`` a job, get its PlanOutcome through ``on_outcome``."""
+    """One worker process; jobs submitted are answered in order through ``on_outcome``."""
 
     def __init__(self, config: WorkerConfig, on_outcome, on_exit):
-        """Start the child. ``on_outcome(outcome)`` and ``on_exit(process, exit_code)`` run in a reader thread."""
+        """Start the child. ``on_outcome(process, outcome)`` and ``on_exit(process, exit_code)`` run in a reader thread."""
         self.config = config
         self._on_outcome = on_outcome
         self._on_exit = on_exit
-        self.current_job = None
+        # Jobs sent and not yet answered, oldest first.
+        self.pending = []
         self.killed = False
         self._process = subprocess.Popen(
             [
@@ -109,7 +125,7 @@ class PlanningProcess:
             stderr=None,
             bufsize=0,
             # Own session: a Ctrl-C or launcher SIGINT to the node's group must not reach a worker
-            # still importing; the node kills it, and it exits on EOF if the node dies.
+            # still importing; the node kills it, and it dies with the node (PR_SET_PDEATHSIG).
             start_new_session=True,
         )
         self._reader = threading.Thread(target=self._read_outcomes, name="planning-worker-reader", daemon=True)
@@ -120,17 +136,27 @@ class PlanningProcess:
         """Process id of the worker."""
         return self._process.pid
 
-    def submit(self, job: PlanningJob) -> None:
-        """Send a job; the process must be idle."""
-        self.current_job = job
-        _write_frame(self._process.stdin, job)
+    def send(self, frame) -> None:
+        """Write a PlanningJob or CancelJob; a dead worker's broken pipe is reported by on_exit."""
+        if isinstance(frame, PlanningJob):
+            self.pending.append(frame)
+        try:
+            _write_frame(self._process.stdin, frame)
+        except (BrokenPipeError, OSError):
+            pass
 
     def kill(self) -> None:
-        """Stop the worker now (preemption, timeout, shutdown); the job in flight gets no outcome."""
+        """Stop the worker now (SIGKILL, not waited for: the reader thread reaps it)."""
         self.killed = True
         if self._process.poll() is None:
             self._process.kill()
-        self._process.wait()
+
+    def wait(self, timeout_s: float) -> None:
+        """Reap the process (after kill)."""
+        try:
+            self._process.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            pass
 
     def _read_outcomes(self) -> None:
         while True:
@@ -138,43 +164,55 @@ class PlanningProcess:
                 outcome = _read_frame(self._process.stdout)
             except (EOFError, OSError, pickle.UnpicklingError):
                 break
-            self.current_job = None
-            self._on_outcome(outcome)
+            if self.pending and self.pending[0].job_id == outcome.job_id:
+                self.pending.pop(0)
+            self._on_outcome(self, outcome)
         exit_code = self._process.wait()
         self._on_exit(self, exit_code)
 
 
 class PlanningWorker:
-    """Runs one job at a time in a PlanningProcess, with a warm standby so preemption costs no start-up."""
+    """Runs jobs in a PlanningProcess, with a warm standby for when a worker has to be killed."""
 
     def __init__(self, config: WorkerConfig, on_outcome):
-        """``on_outcome(outcome)`` is called (from a reader thread) once per job: its result,
-        ``preempted`` when a newer job replaced it, or ``failed`` when the worker died or timed out."""
+        """``on_outcome(outcome)`` is called once per job: its result, ``preempted`` when a newer job
+        replaced it, or ``failed`` when the worker died or the job timed out. It runs in a reader
+        thread or the caller's thread; the caller filters answers to jobs it has moved past."""
         self._config = config
         self._on_outcome = on_outcome
         self._lock = threading.Lock()
+        self._closed = False
         self._active = self._start_process()
         self._standby = self._start_process()
+        # Job in flight (sent, not answered, not cancelled), its deadline, and cancelled jobs' grace.
+        self._current = None
         self._deadline = None
-        self._closed = False
+        self._cancel_deadline = None
 
     def _start_process(self) -> PlanningProcess:
         return PlanningProcess(self._config, self._deliver, self._process_exited)
 
-    def _deliver(self, outcome: PlanOutcome) -> None:
+    def _deliver(self, process: PlanningProcess, outcome: PlanOutcome) -> None:
         with self._lock:
+            if process is not self._active:
+                return
+            if not process.pending:
+                self._cancel_deadline = None
+            if self._current is None or outcome.job_id != self._current.job_id:
+                return  # a cancelled job's late answer: its `preempted` went out already
+            self._current = None
             self._deadline = None
         self._on_outcome(outcome)
 
     def _process_exited(self, process: PlanningProcess, exit_code: int) -> None:
-        job = process.current_job
         with self._lock:
-            if process.killed or self._closed:
+            if process.killed or self._closed or process is not self._active:
                 return
-            # The child died on its own (memory cap, crash): answer its job and replace it.
-            if process is self._active:
-                self._active = self._standby
-                self._standby = self._start_process()
+            # The child died on its own (memory cap, crash): answer its job, replace it.
+            job = self._current
+            self._current = None
+            self._deadline = None
+            self._replace_active()
         if job is not None:
             self._on_outcome(
                 PlanOutcome(
@@ -186,31 +224,40 @@ class PlanningWorker:
                 )
             )
 
+    def _replace_active(self) -> None:
+        # Caller holds the lock. The standby is warm; a new standby starts in the background.
+        self._active = self._standby
+        self._cancel_deadline = None
+        self._standby = self._start_process()
+
     def busy_job(self) -> PlanningJob | None:
         """The job in flight, or None."""
         with self._lock:
-            return self._active.current_job
+            return self._current
 
     def submit(self, job: PlanningJob, timeout_s: float) -> PlanningJob | None:
         """Plan ``job``, preempting the job in flight; return the preempted job, if any.
 
         The preempted job's outcome (state ``preempted``) is delivered before this returns.
+        Bounded work only (pipe writes), so it can run in an executor callback.
         """
         preempted = self.preempt(job.task)
         with self._lock:
+            self._current = job
             self._deadline = time.monotonic() + timeout_s if timeout_s > 0.0 else None
-            self._active.submit(job)
+            self._active.send(job)
         return preempted
 
     def preempt(self, newer_task: str) -> PlanningJob | None:
-        """Kill the job in flight, if any, answering it ``preempted``; return it."""
+        """Cancel the job in flight, if any, answering it ``preempted``; return it."""
         with self._lock:
-            preempted = self._active.current_job
+            preempted = self._current
             if preempted is not None:
-                self._active.kill()
-                self._active = self._standby
-                self._standby = self._start_process()
+                self._current = None
                 self._deadline = None
+                self._active.send(CancelJob(preempted.job_id))
+                if self._cancel_deadline is None:
+                    self._cancel_deadline = time.monotonic() + CANCEL_GRACE_S
         if preempted is not None:
             self._on_outcome(
                 PlanOutcome(preempted.job_id, preempted.task, PREEMPTED, f"preempted by the newer task {newer_task!r}")
@@ -218,25 +265,41 @@ class PlanningWorker:
         return preempted
 
     def check_timeout(self) -> None:
-        """Kill the job in flight once it has run past its timeout, answering it ``failed``."""
+        """Call periodically: fail the job past its timeout; kill a worker that ignores a cancel."""
+        timed_out = None
         with self._lock:
-            job = self._active.current_job
-            if job is None or self._deadline is None or time.monotonic() < self._deadline:
-                return
-            self._deadline = None
-            self._active.kill()
-            self._active = self._standby
-            self._standby = self._start_process()
-        self._on_outcome(
-            PlanOutcome(job.job_id, job.task, FAILED, "planning ran past timeout_s; raise the timeout_s parameter")
-        )
+            now = time.monotonic()
+            if self._current is not None and self._deadline is not None and now >= self._deadline:
+                timed_out = self._current
+                self._current = None
+                self._deadline = None
+                self._kill_active()
+            elif self._cancel_deadline is not None and now >= self._cancel_deadline:
+                # Still busy with a cancelled job: move the job in flight to the standby.
+                job = self._current
+                self._kill_active()
+                if job is not None:
+                    self._active.send(job)
+        if timed_out is not None:
+            self._on_outcome(
+                PlanOutcome(timed_out.job_id, timed_out.task, FAILED,
+                            "planning ran past timeout_s; raise the timeout_s parameter")
+            )
+
+    def _kill_active(self) -> None:
+        # Caller holds the lock.
+        self._active.kill()
+        self._replace_active()
 
     def close(self) -> None:
-        """Kill both processes."""
+        """Kill both processes and reap them."""
         with self._lock:
             self._closed = True
-            self._active.kill()
-            self._standby.kill()
+            processes = (self._active, self._standby)
+        for process in processes:
+            process.kill()
+        for process in processes:
+            process.wait(timeout_s=2.0)
 
 
 def _die_with_parent(parent_pid: int) -> None:
@@ -261,7 +324,9 @@ def _limit_memory(memory_limit_mb: int) -> None:
 
 
 def worker_main(argv: list) -> int:
-    """Child side: load the environment once, then answer jobs until stdin closes."""
+    """Child side: load the environment once, then answer jobs in order until stdin closes."""
+    import queue
+
     environment_path, scenario, heuristic, memory_limit_mb = argv[0], argv[1], argv[2], int(argv[3])
     # Keep a private stdout for frames; library prints go to stderr.
     frames_out = os.fdopen(os.dup(1), "wb", buffering=0)
@@ -272,26 +337,57 @@ def worker_main(argv: list) -> int:
     _die_with_parent(parent_pid=os.getppid())
     _limit_memory(memory_limit_mb)
 
+    jobs = queue.Queue()
+    cancelled = set()
+    cancelled_lock = threading.Lock()
+
+    def read_frames() -> None:
+        # Cancels must be seen while the main thread searches, hence a reader thread.
+        while True:
+            try:
+                frame = _read_frame(frames_in)
+            except EOFError:
+                jobs.put(None)
+                return
+            if isinstance(frame, CancelJob):
+                with cancelled_lock:
+                    cancelled.add(frame.job_id)
+            else:
+                jobs.put(frame)
+
+    threading.Thread(target=read_frames, name="planning-worker-frames", daemon=True).start()
     from ltl_planner.task_solver import TaskSolver
 
     solver = TaskSolver(environment_path=environment_path, scenario=scenario, heuristic=heuristic)
     while True:
-        try:
-            job = _read_frame(frames_in)
-        except EOFError:
+        job = jobs.get()
+        if job is None:
             return 0
-        try:
-            outcome = solver.solve(job.job_id, job.task)
-        except MemoryError:
-            outcome = PlanOutcome(
-                job.job_id, job.task, FAILED,
-                f"planning exceeded the worker memory limit of {memory_limit_mb} MiB; "
-                "raise worker_memory_limit_mb or simplify the task",
-            )
-        except RecursionError:
-            outcome = PlanOutcome(job.job_id, job.task, FAILED, "planning hit Python's recursion limit")
+
+        def should_stop(job_id=job.job_id) -> bool:
+            with cancelled_lock:
+                return job_id in cancelled
+
+        if should_stop():
+            outcome = PlanOutcome(job.job_id, job.task, PREEMPTED, "cancelled before it started")
+        else:
+            try:
+                outcome = solver.solve(job.job_id, job.task, should_stop=should_stop)
+            except MemoryError:
+                outcome = PlanOutcome(
+                    job.job_id, job.task, FAILED,
+                    f"planning exceeded the worker memory limit of {memory_limit_mb} MiB; "
+                    "raise worker_memory_limit_mb or simplify the task",
+                )
+            except RecursionError:
+                outcome = PlanOutcome(job.job_id, job.task, FAILED, "planning hit Python's recursion limit")
+        with cancelled_lock:
+            cancelled.discard(job.job_id)
         _write_frame(frames_out, outcome)
 
 
 if __name__ == "__main__":
-    sys.exit(worker_main(sys.argv[1:]))
+    # Run from the imported module, not __main__: frames unpickle to ltl_planner.planning_worker classes.
+    from ltl_planner.planning_worker import worker_main as _worker_main
+
+    sys.exit(_worker_main(sys.argv[1:]))

@@ -34,8 +34,11 @@ class TaskSolver:
         self.heuristic = heuristic
         self.timeout_s = timeout_s
 
-    def solve(self, job_id: int, task: str) -> PlanOutcome:
-        """Answer one task (never raises for a bad task: the answer says what is wrong)."""
+    def solve(self, job_id: int, task: str, should_stop=None) -> PlanOutcome:
+        """Answer one task (never raises for a bad task: the answer says what is wrong).
+
+        ``should_stop()``, polled by the A* search, cancels it when it returns True.
+        """
         started = time.perf_counter()
 
         def answer(state: str, detail: str, **fields) -> PlanOutcome:
@@ -68,7 +71,7 @@ class TaskSolver:
 
         try:
             result = plan(self.environment, dfa, scenario=self.scenario, heuristic=self.heuristic,
-                          timeout_s=self.timeout_s)
+                          timeout_s=self.timeout_s, should_stop=should_stop)
         except LtlPlannerError as error:
             return answer(FAILED, f"planner error: {error}", automaton_states=dfa.num_states)
         outcome = outcome_from_planner_result(job_id, task, result)

@@ -124,7 +124,7 @@ class TaskClient:
         self.node = rclpy.create_node("graph_test_client", context=self.context)
         self.statuses = []
         self._lock = threading.Lock()
-        status_qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+        status_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.node.create_subscription(PlannerStatus, "/planner/status", self._on_status, status_qos)
         self.publisher = self.node.create_publisher(String, "/task", 10)
