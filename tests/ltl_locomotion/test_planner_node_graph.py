@@ -94,3 +94,28 @@ def test_a_new_task_preempts_a_running_search_and_the_node_stays_responsive(plan
     assert quick in preempted.detail
     _, status = client.wait_for_state(quick, FINAL, timeout_s=60, after_s=sent_quick)
     assert status.state == "succeeded", status.detail
+
+
+def test_a_burst_of_tasks_gets_exactly_one_final_status_each(planner_graph):
+    import random
+    import time
+
+    _process, client, _domain_id = planner_graph
+    rng = random.Random(3)
+    shapes = ["F red & (G !obs", "&& red", "F purple", "(" * 2000 + "red", "X", "F red & F G yellow & G !obs",
+              "\u7ea2 & F", "F red U"]
+    # Unique texts (trailing spaces do not change the meaning) so each answer names its task.
+    tasks = [rng.choice(shapes) + " " * i for i in range(60)]
+    for task in tasks:
+        client.send(task)
+        time.sleep(0.02)  # 50 tasks/s: most preempt the previous one
+    last = tasks[-1]
+    client.wait_for_state(last, FINAL, timeout_s=30)
+    time.sleep(1.0)
+    finals = {}
+    for _, status in client.statuses:
+        if status.state in FINAL:
+            finals.setdefault(status.task, []).append(status.state)
+    assert sorted(finals) == sorted(tasks)
+    assert all(len(states) == 1 for states in finals.values()), finals
+    assert set(state for states in finals.values() for state in states) <= {"rejected", "preempted", "succeeded"}
