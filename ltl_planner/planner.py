@@ -197,8 +197,10 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
     else:
         turn = problem.turn if heuristic in _WITH_TURN else None
 
+        grid_value = grid.lookup(heuristic)
+
         def h(node):
-            value = grid.value(heuristic, node.q, node.x, node.y)
+            value = grid_value(node.q, node.x, node.y)
             if turn is not None and value != math.inf:
                 value += turn.value(node.q, node.x, node.y, node.heading)
             return value

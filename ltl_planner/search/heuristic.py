@@ -210,6 +210,39 @@ class GridHeuristic:
             return product
         return max(product, float(self.euclid_levelset[q, i, j]))
 
+    def lookup(self, kind: str):
+        """``value`` for one ``kind`` as a closure over a precomputed table (same numbers, ~5x faster).
+
+        The search calls it once per generated node; the field is combined once here and read
+        as nested lists, so a call is two clamped index computations and three list reads.
+        """
+        nq = self.num_states
+        if kind == "none":
+            return lambda q, x, y: 0.0
+        with np.errstate(invalid="ignore"):
+            product = self.cell_m * np.maximum(self.product - 1.0, 0.0)
+        fields = {"nearest": self.euclid_nearest, "levelset_euclidean": self.euclid_levelset,
+                  "product": product}
+        field = fields.get(kind)
+        if field is None:
+            field = np.maximum(product, self.euclid_levelset)
+        field = np.array(field, dtype=float)
+        for q in range(nq):
+            if self.accepting[q]:
+                field[q] = 0.0
+        table = field.tolist()
+        ox, oy, cell = self.origin[0], self.origin[1], self.cell_m
+        last_i, last_j = self.nx - 1, self.ny - 1
+
+        def value(q: int, x: float, y: float) -> float:
+            i = int((x - ox) / cell)  # exactly cell_of's arithmetic
+            j = int((y - oy) / cell)
+            i = 0 if i < 0 else (last_i if i > last_i else i)
+            j = 0 if j < 0 else (last_j if j > last_j else j)
+            return table[q][i][j]
+
+        return value
+
     def reachable(self, q: int, x: float, y: float) -> bool:
         """False proves that no plan exists from this state (relaxation has no accepting path)."""
         i, j = self.cell_of(x, y)

@@ -5,6 +5,7 @@ import math
 import numpy as np
 
 from ltl_planner.environment.geometry import AxisBox
+from ltl_planner.search.action_grid import ActionGrid
 from ltl_planner.search.foot_grid import FootGrid
 
 
@@ -106,6 +107,7 @@ class SuccessorGenerator:
         self.max_rise = env.robot.max_step_rise_m
         self._templates = {}
         self.feet = FootGrid(env)
+        self.actions = ActionGrid(env)
         self.obstacle_boxes = [(b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1]) for b in boxes]
         # (bit, bounding box, Polygon or None for an exact axis box) of every region of the formula.
         self.region_tests = []
@@ -158,7 +160,7 @@ class SuccessorGenerator:
         Primitives are invariant to the start pose (Sec. IV), so everything that does not depend on
         (x, y, psi) is computed once here; an expansion then only rotates and translates one array.
         """
-        actions = self.env.actions_at(node.x, node.y)
+        actions = self.actions.actions_at(node.x, node.y)
         key = (node.v0, node.z0, actions)
         template = self._templates.get(key)
         if template is None:
@@ -174,21 +176,24 @@ class SuccessorGenerator:
                 starts = np.cumsum([0] + [len(g[3].x) for g in groups])
             else:
                 samples, starts = np.zeros(0), np.zeros(1, dtype=np.int64)
-            template = (groups, samples, starts)
+            # Local x of every sample lies in [0, max l] (x is monotone, x(t_k+1) = l).
+            reach = max([g[0] for g in groups] + [float(samples.max()) if len(samples) else 0.0])
+            template = (groups, samples, starts, reach)
             self._templates[key] = template
         return template
 
     def expand(self, node: SearchNode) -> list:
         """Children (SearchNode) of ``node``: Alg. 1 lines 3-11, all primitives in one numpy pass."""
-        groups, samples, starts = self._template(node)
+        groups, samples, starts, reach = self._template(node)
         if not groups:
             return []
         c, s = math.cos(node.heading), math.sin(node.heading)
-        env = self.env
         xs = node.x + c * samples
         ys = node.y + s * samples
-        x_lo, x_hi = float(xs.min()), float(xs.max())
-        y_lo, y_hi = float(ys.min()), float(ys.max())
+        # Bounding box of the samples from the segment they lie on (a superset: only a prefilter).
+        ex, ey = reach * c, reach * s
+        x_lo, x_hi = (node.x + ex, node.x) if ex < 0 else (node.x, node.x + ex)
+        y_lo, y_hi = (node.y + ey, node.y) if ey < 0 else (node.y, node.y + ey)
         bad = None
         x0, y0, x1, y1 = self.inner
         if x_lo < x0 or x_hi > x1 or y_lo < y0 or y_hi > y1:
