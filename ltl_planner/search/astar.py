@@ -37,6 +37,18 @@ def astar(start, generator, heuristic, lattice=None, timeout_s=None, max_expansi
     if lattice is not None:
         best_g[open_heap[0][4]] = start.g
     runner = generator.runner
+    admit = None
+    if lattice is not None:
+        values_key = lattice.values_key_function()
+        infinity = float("inf")
+
+        def admit(q, x, y, heading_rad, v0_mps, z0_m, g):
+            # Duplicate detection before the child node is even built (most children are pruned).
+            key = values_key(q, x, y, heading_rad, v0_mps, z0_m)
+            if key in closed or best_g.get(key, infinity) <= g:
+                return None
+            best_g[key] = g
+            return key
     expanded = 0
     generated = 1
     while open_heap:
@@ -56,13 +68,7 @@ def astar(start, generator, heuristic, lattice=None, timeout_s=None, max_expansi
         if max_expansions is not None and expanded > max_expansions:
             return SearchOutcome("budget", None, expanded - 1, generated,
                                  f"node budget of {max_expansions} expansions exhausted")
-        for child in generator.expand(node):
-            key = None
-            if key_of is not None:
-                key = key_of(child)
-                if key in closed or best_g.get(key, float("inf")) <= child.g:
-                    continue
-                best_g[key] = child.g
+        for child, key in generator.expand_admitted(node, admit):
             h = heuristic(child)
             if h == float("inf"):
                 continue

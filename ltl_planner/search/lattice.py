@@ -36,3 +36,15 @@ class Lattice:
                     round(remainder(node.heading, two_pi) * inv_h) % bins, node.v0, node.z0)
 
         return key_of
+
+    def values_key_function(self):
+        """key() from the state's values (q, x, y, heading, v0, z0), before a SearchNode exists."""
+        inv_p, inv_h = 1.0 / self.position_m, 1.0 / self.heading_rad
+        bins = max(1, round(2 * math.pi / self.heading_rad))
+        two_pi, remainder = 2.0 * math.pi, math.remainder
+
+        def key_of(q, x, y, heading_rad, v0_mps, z0_m) -> tuple:
+            return (q, round(x * inv_p), round(y * inv_p),
+                    round(remainder(heading_rad, two_pi) * inv_h) % bins, v0_mps, z0_m)
+
+        return key_of

@@ -184,6 +184,12 @@ class SuccessorGenerator:
 
     def expand(self, node: SearchNode) -> list:
         """Children (SearchNode) of ``node``: Alg. 1 lines 3-11, all primitives in one numpy pass."""
+        return [child for child, _ in self.expand_admitted(node, None)]
+
+    def expand_admitted(self, node: SearchNode, admit) -> list:
+        """[(child, key)] of ``node`` that ``admit(q, x, y, heading, v0, z0, g) -> key or None`` lets
+        through (None admits all, key None); the search's duplicate detection, applied before a
+        child SearchNode is built."""
         groups, samples, starts, reach = self._template(node)
         if not groups:
             return []
@@ -246,6 +252,13 @@ class SuccessorGenerator:
                 if cost is None:
                     cost = primitive_k.step_cost(rise, self.r_matrix, self.g_matrix)
                     self._cost_cache[cost_key] = cost
-                children.append(SearchNode(q_end, nx, ny, nz, node.heading + keyframe.heading_change_rad,
-                                           v1, z1, node.g + cost, node, keyframe, primitive_k, rise, cost))
+                heading = node.heading + keyframe.heading_change_rad
+                g = node.g + cost
+                key = None
+                if admit is not None:
+                    key = admit(q_end, nx, ny, heading, v1, z1, g)
+                    if key is None:
+                        continue
+                children.append((SearchNode(q_end, nx, ny, nz, heading, v1, z1, g, node, keyframe, primitive_k,
+                                            rise, cost), key))
         return children
