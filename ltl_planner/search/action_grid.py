@@ -42,10 +42,9 @@ class ActionGrid:
             near = _box_distance(f, bx0, by0, bx1, by1)
             far = np.max([f.distance(cx, cy) for cx in (bx0, bx1) for cy in (by0, by1)], axis=0)
             mixed |= (near <= piece.approach_m + 1e-9) & (far >= piece.approach_m - 1e-9)
+        # Uniform buckets are filled on first use (a plan visits a small part of the world).
+        self.uniform = (~mixed).tolist()
         self.actions = [[None] * self.ny for _ in range(self.nx)]
-        for i, j in zip(*np.nonzero(~mixed)):
-            cx, cy = lo[0] + (i + 0.5) * bucket_m, lo[1] + (j + 0.5) * bucket_m
-            self.actions[i][j] = terrain.actions_at(float(cx), float(cy))
 
     def actions_at(self, x: float, y: float) -> frozenset:
         """Same as Environment.actions_at(x, y)."""
@@ -54,6 +53,10 @@ class ActionGrid:
         if 0 <= i < self.nx and 0 <= j < self.ny and x >= self.origin[0] and y >= self.origin[1]:
             known = self.actions[i][j]
             if known is not None:
+                return known
+            if self.uniform[i][j]:
+                known = self.env.actions_at(x, y)
+                self.actions[i][j] = known
                 return known
         return self.env.actions_at(x, y)
 

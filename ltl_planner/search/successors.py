@@ -106,8 +106,8 @@ class SuccessorGenerator:
                                 for r in env.regions_of(p) if not isinstance(r.shape, AxisBox)]
         self.max_rise = env.robot.max_step_rise_m
         self._templates = {}
-        self.feet = FootGrid(env)
-        self.actions = ActionGrid(env)
+        self._feet = None
+        self._actions = None
         self.obstacle_boxes = [(b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1]) for b in boxes]
         # (bit, bounding box, Polygon or None for an exact axis box) of every region of the formula.
         self.region_tests = []
@@ -153,6 +153,19 @@ class SuccessorGenerator:
                 groups.setdefault(key, []).append(keyframe)
             self._pattern_cache[actions] = groups
         return groups
+
+    @property
+    def feet(self) -> FootGrid:
+        """Built on the first expansion, so an infeasible task (pre-check) never pays for it."""
+        if self._feet is None:
+            self._feet = FootGrid(self.env)
+        return self._feet
+
+    @property
+    def actions(self) -> ActionGrid:
+        if self._actions is None:
+            self._actions = ActionGrid(self.env)
+        return self._actions
 
     def _template(self, node: SearchNode):
         """Per (v0, z0, environment actions): the usable primitives and their samples, concatenated.

@@ -31,7 +31,7 @@ def _points(env, count, seed):
 def test_action_and_foot_grids_match_the_environment(name):
     env = Environment.from_yaml(f"config/environments/{name}.yaml")
     actions, feet = ActionGrid(env), FootGrid(env)
-    known = sum(a is not None for row in actions.actions for a in row)
+    known = sum(sum(row) for row in actions.uniform)
     assert known > 0.5 * actions.nx * actions.ny  # the fast path is actually used
     for x, y in _points(env, 4000, 1):
         assert actions.actions_at(x, y) == env.actions_at(x, y), (x, y)
