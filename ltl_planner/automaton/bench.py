@@ -153,7 +153,7 @@ def main(argv=None) -> int:
     parser.add_argument("--timeout-s", type=float, default=60.0, help="per translation")
     parser.add_argument("--no-compare", action="store_true", help="skip ltlf2dfa/MONA")
     parser.add_argument("--compare-big", action="store_true",
-                        help="also compare the largest depth-6 U/R tree (MONA takes ~10 s)")
+                        help="also compare the depth-6 U/R trees s0, s1 (MONA: out of memory, 13 s)")
     args = parser.parse_args(argv)
 
     print("formula                      states  median translate [ms]  target")
@@ -177,7 +177,9 @@ def main(argv=None) -> int:
     dfa = translate(PAPER["eq17"])
     per_call = time_step_mask(dfa, args.step_calls)
     print(f"step_mask (eq17, {args.step_calls} calls): {per_call * 1e9:.1f} ns/call  (< 500 ns)")
-    dfa8 = translate(trees_ur[2])
+    # A 32-state, 8-proposition automaton (complete U/R tree, seed 2), built directly
+    # so that the number does not depend on --trees.
+    dfa8 = translate(complete_tree(random.Random(2), PROPS8, 6, ("U", "R")))
     per_call = time_step_mask(dfa8, args.step_calls)
     print(f"step_mask (8 props, {dfa8.num_states} states): {per_call * 1e9:.1f} ns/call")
 
@@ -191,10 +193,10 @@ def main(argv=None) -> int:
     cases += [(f"random d6 #{k}", f) for k, f in enumerate(randoms[:10])]
     cases += [(f"tree U/R d{d} s1", complete_tree(random.Random(1), PROPS8, d, ("U", "R")))
               for d in (4, 5)]
-    cases += [(f"tree U/R d6 s{s}", trees_ur[s]) for s in (0, 2, 3)]
-    cases += [(f"tree &|UR d6 s{s}", trees_mixed[s]) for s in (0, 1)]
-    if args.compare_big:
-        cases.append(("tree U/R d6 s1", trees_ur[1]))
+    cases += [(f"tree U/R d6 s{s}", complete_tree(random.Random(s), PROPS8, 6, ("U", "R")))
+              for s in ((0, 2, 3, 1) if args.compare_big else (2, 3))]
+    cases += [(f"tree &|UR d6 s{s}",
+               complete_tree(random.Random(s), PROPS8, 6, ("&", "|", "U", "R"))) for s in (0, 1)]
     _side_by_side(cases, repeats=3)
     return 0
 
