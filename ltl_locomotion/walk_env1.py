@@ -19,6 +19,7 @@ from sim_bridge.terrain import terrain_from_environment
 FOOT_RADIUS_M = 0.01
 STEP_WIDTH_M = 0.2
 INITIAL_DOUBLE_SUPPORT_S = 0.5
+MIN_FIRST_STANCE_S = 0.45
 
 
 def _foot_xyz(x: float, y: float, z: float, heading_rad: float, foot: str) -> np.ndarray:
@@ -27,7 +28,7 @@ def _foot_xyz(x: float, y: float, z: float, heading_rad: float, foot: str) -> np
     return np.array([x, y, z]) + side * 0.5 * STEP_WIDTH_M * left + np.array([0.0, 0.0, FOOT_RADIUS_M])
 
 
-def walking_plan_from_result(result, environment, time_scale: float = 1.0) -> WalkingPlan:
+def walking_plan_from_result(result, environment, time_scale: float = 1.0, keyframe_bounds: bool = True) -> WalkingPlan:
     """WalkingPlan (qp_controller.plan) for a succeeded ``PlanResult`` on ``environment``.
 
     ``time_scale`` < 1 replays the same footsteps and CoM path faster (times multiplied by it,
@@ -35,6 +36,9 @@ def walking_plan_from_result(result, environment, time_scale: float = 1.0) -> Wa
     """
     steps = result.steps
     offset = INITIAL_DOUBLE_SUPPORT_S
+    # The planner's first stance ends at zeta_0 (~0.37 s), too short a first swing for a robot
+    # that starts at rest: the first stance lasts at least MIN_FIRST_STANCE_S.
+    first_stance_extension_s = max(MIN_FIRST_STANCE_S - time_scale * float(steps[0].switch_time_s), 0.0)
     first_foot = FEET[steps[0].foot]
     other = FEET[1] if first_foot == FEET[0] else FEET[0]
     x0, y0, z0, h0 = result.footsteps[0]
@@ -45,7 +49,7 @@ def walking_plan_from_result(result, environment, time_scale: float = 1.0) -> Wa
     for k in range(1, len(result.footsteps)):
         x, y, z, heading = result.footsteps[k]
         foot = FEET[steps[k].foot] if k < len(steps) else (FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0])
-        touchdown = offset + time_scale * float(steps[k - 1].switch_time_s)
+        touchdown = offset + first_stance_extension_s + time_scale * float(steps[k - 1].switch_time_s)
         footsteps.append(Footstep(foot, _foot_xyz(x, y, z, heading, foot), float(heading), touchdown))
     com = np.array(result.com, dtype=float)
     stance_z = np.array([result.footsteps[min(int(i), len(result.footsteps) - 1)][2] for i in result.com_step_index])
@@ -54,14 +58,18 @@ def walking_plan_from_result(result, environment, time_scale: float = 1.0) -> Wa
     lead_in = _com_samples(footsteps, com_height_m)
     lead_in = lead_in[lead_in[:, 0] < offset]
     planned = com.copy()
-    planned[:, 0] = offset + time_scale * planned[:, 0]
+    planned[:, 0] = offset + first_stance_extension_s + time_scale * planned[:, 0]
     planned[:, 4:7] /= time_scale
     samples = np.vstack([lead_in, planned])
-    return WalkingPlan(tuple(footsteps), samples, com_height_m=com_height_m,
-                       terrain_height_m=environment.terrain.height_scalar)
+    values = environment.keyframe_values
+    return WalkingPlan(
+        tuple(footsteps), samples, com_height_m=com_height_m, terrain_height_m=environment.terrain.height_scalar,
+        step_length_bounds_m=(min(values.step_length_m), max(values.step_length_m)) if keyframe_bounds else None,
+        apex_velocity_bounds_m_s=(min(values.apex_velocity_mps), max(values.apex_velocity_mps)) if keyframe_bounds else None,
+    )
 
 
-def env1_scenario(task: str = "phi1", scenario: str = "scn1", time_scale: float = 1.0):
+def env1_scenario(task: str = "phi1", scenario: str = "scn1", time_scale: float = 1.0, keyframe_bounds: bool = False):
     """Plan φ1 on env1 with the planner and wrap it as an ltl_walk Scenario."""
     from ltl_locomotion.walk import Scenario  # noqa: PLC0415 (walk imports this module lazily)
     from ltl_planner.environment import Environment  # noqa: PLC0415
@@ -77,4 +85,4 @@ def env1_scenario(task: str = "phi1", scenario: str = "scn1", time_scale: float 
             f"the planner did not find an env1 plan for {task} ({result.status}: {result.reason}); "
             "fix the planner or the task before walking it"
         )
-    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment, time_scale))
+    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment, time_scale, keyframe_bounds))

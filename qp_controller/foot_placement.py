@@ -25,9 +25,9 @@ class PlacementLimits:
     min_lateral_m keeps the feet apart (no crossing), max_* keep the leg within its length."""
 
     min_forward_m: float = -0.45
-    max_forward_m: float = 0.6
+    max_forward_m: float = 0.8
     min_lateral_m: float = 0.12
-    max_lateral_m: float = 0.45
+    max_lateral_m: float = 0.5
 
 
 def omega(com_height_m: float) -> float:
@@ -99,15 +99,36 @@ def offset_decay_gain(omega_1_s: float, next_step_duration_s: float, decay_per_s
 
 
 def clamp_to_reach(
-    target_xy: np.ndarray, stance_xy: np.ndarray, heading_rad: float, swing_is_left: bool, limits: PlacementLimits
+    target_xy: np.ndarray,
+    stance_xy: np.ndarray,
+    heading_rad: float,
+    swing_is_left: bool,
+    limits: PlacementLimits,
+    nominal_xy: np.ndarray | None = None,
+    nominal_margin_m: float = 0.05,
 ) -> np.ndarray:
-    """Clamp a world target to the reach box of ``limits`` in the step's heading frame [m]."""
+    """Clamp a world target to the reach box of ``limits`` in the step's heading frame [m].
+
+    When the plan's own foothold ``nominal_xy`` lies outside the box (a planner that turns by
+    0.3 rad per 0.5 m step puts consecutive feet only ~5 cm apart across the new heading), the box
+    is widened to contain it with ``nominal_margin_m`` to spare, so that the nominal step is
+    never treated as out of reach.
+    """
     c, s = np.cos(heading_rad), np.sin(heading_rad)
-    local = np.array([[c, s], [-s, c]]) @ (target_xy - stance_xy)
-    local[0] = np.clip(local[0], limits.min_forward_m, limits.max_forward_m)
+    to_local = np.array([[c, s], [-s, c]])
+    local = to_local @ (target_xy - stance_xy)
     side = 1.0 if swing_is_left else -1.0
-    local[1] = side * np.clip(side * local[1], limits.min_lateral_m, limits.max_lateral_m)
-    return stance_xy + np.array([[c, -s], [s, c]]) @ local
+    min_forward, max_forward = limits.min_forward_m, limits.max_forward_m
+    min_lateral, max_lateral = limits.min_lateral_m, limits.max_lateral_m
+    if nominal_xy is not None:
+        nominal = to_local @ (nominal_xy - stance_xy)
+        min_forward = min(min_forward, nominal[0] - nominal_margin_m)
+        max_forward = max(max_forward, nominal[0] + nominal_margin_m)
+        min_lateral = max(min(min_lateral, side * nominal[1] - nominal_margin_m), 0.0)
+        max_lateral = max(max_lateral, side * nominal[1] + nominal_margin_m)
+    local[0] = np.clip(local[0], min_forward, max_forward)
+    local[1] = side * np.clip(side * local[1], min_lateral, max_lateral)
+    return stance_xy + to_local.T @ local
 
 
 def keep_on_level(
@@ -143,3 +164,51 @@ def keep_on_level(
         else:
             high = middle
     return nominal_xy + low * (target_xy - nominal_xy)
+
+
+def next_apex_velocity(com_x_m: float, com_v_m_s: float, step_length_m: float, omega_1_s: float) -> float:
+    """Apex speed over the next foot placed ``step_length_m`` ahead, from the CoM state at the
+    switch (x relative to the current foot, v), by the LIP's orbital energy
+    v_apex^2 = v^2 - ω^2 (x - l)^2 (eq. (13)-(14) with a constant height). A CoM that never
+    reaches the apex gives a negative value: -sqrt(-v_apex^2) [m/s]."""
+    energy = com_v_m_s**2 - omega_1_s**2 * (com_x_m - step_length_m) ** 2
+    return float(np.sign(energy) * np.sqrt(abs(energy)))
+
+
+def bisect_step_length(
+    com_x_m: float,
+    com_v_m_s: float,
+    omega_1_s: float,
+    step_length_m: float,
+    step_length_bounds_m: tuple[float, float],
+    apex_velocity_bounds_m_s: tuple[float, float],
+    iterations: int = 20,
+) -> float:
+    """Sec. VII-B: move the next foot so the keyframe stays in its bounded set.
+
+    ``step_length_m`` (e.g. from the step-to-step law) is kept when its next apex velocity lies in
+    ``apex_velocity_bounds_m_s``; otherwise the length in ``step_length_bounds_m`` whose apex
+    velocity meets the violated bound is found by bisection (the apex velocity decreases with the
+    length once the foot is ahead of the CoM); when no length reaches it, the nearest end of the
+    length bounds is returned [m].
+    """
+    low_l, high_l = step_length_bounds_m
+    low_v, high_v = apex_velocity_bounds_m_s
+    length = float(np.clip(step_length_m, low_l, high_l))
+    apex = next_apex_velocity(com_x_m, com_v_m_s, length, omega_1_s)
+    if low_v <= apex <= high_v:
+        return length
+    wanted = high_v if apex > high_v else low_v
+    a, b = low_l, high_l
+    value_a = next_apex_velocity(com_x_m, com_v_m_s, a, omega_1_s) - wanted
+    value_b = next_apex_velocity(com_x_m, com_v_m_s, b, omega_1_s) - wanted
+    if value_a * value_b > 0.0:
+        return a if abs(value_a) < abs(value_b) else b
+    for _ in range(iterations):
+        middle = 0.5 * (a + b)
+        value = next_apex_velocity(com_x_m, com_v_m_s, middle, omega_1_s) - wanted
+        if value * value_a > 0.0:
+            a, value_a = middle, value
+        else:
+            b = middle
+    return 0.5 * (a + b)

@@ -39,6 +39,9 @@ class WalkingPlan:
     at rest in double support instead of continuing to fall forward.
     terrain_height_m: optional terrain height z(x, y) in world [m]; when given, the controller
     keeps each feedback-moved foothold on the planned level (away from stair edges).
+    step_length_bounds_m, apex_velocity_bounds_m_s: optional keyframe bounds of the planner
+    (Sec. VII-A); when given, the controller bisects the next step length inside its bounds so
+    that the predicted next apex velocity stays inside its bounds (Sec. VII-B).
     """
 
     footsteps: tuple[Footstep, ...]
@@ -46,6 +49,8 @@ class WalkingPlan:
     com_height_m: float = 0.65
     final_capture_step: bool = True
     terrain_height_m: Callable[[float, float], float] | None = None
+    step_length_bounds_m: tuple[float, float] | None = None
+    apex_velocity_bounds_m_s: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if len(self.footsteps) < 3:

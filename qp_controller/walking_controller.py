@@ -30,6 +30,7 @@ from qp_controller.foot_placement import (
     GRAVITY_M_S2,
     PlacementLimits,
     angular_momentum_velocity,
+    bisect_step_length,
     clamp_to_reach,
     keep_on_level,
     nominal_step_dcms,
@@ -200,6 +201,7 @@ class WalkingController:
         self._prediction_bias = np.zeros(2)
         self._last_prediction = None
         self._dcm_now = np.zeros(2)
+        self._com_now = np.zeros(3)
         steps = plan.footsteps
         self._w = omega(plan.com_height_m)
         xy = np.array([s.position_in_world[:2] for s in steps])
@@ -317,6 +319,7 @@ class WalkingController:
             velocity_eq = angular_momentum_velocity(com_velocity, np.array(momentum.angular), self.robot.total_mass_kg, height)
         dcm = com[:2] + velocity_eq / self._w_now
         self._dcm_now = dcm
+        self._com_now = com
         swing_foot = None
         swing_accel = np.zeros(3)
         swing_error = 0.0
@@ -471,8 +474,32 @@ class WalkingController:
         else:
             target = np.asarray(steps[k].position_in_world[:2], dtype=float) + gain * (predicted - self._nominal_dcm[k])
         target = target + self._integral_correction(k, swing_foot)
-        xy = clamp_to_reach(target, self._stance_position[:2], steps[k].heading_rad, swing_foot == FEET[0], cfg.placement)
+        if self._plan.step_length_bounds_m is not None and self._plan.apex_velocity_bounds_m_s is not None:
+            target = self._keyframe_bounded(target, dcm, remaining_s)
+        xy = clamp_to_reach(
+            target, stance, steps[k].heading_rad, swing_foot == FEET[0], cfg.placement,
+            nominal_xy=np.asarray(steps[k].position_in_world[:2], dtype=float),
+        )
         return xy, float(np.linalg.norm(xy - target))
+
+    def _keyframe_bounded(self, target: np.ndarray, dcm: np.ndarray, remaining_s: float) -> np.ndarray:
+        """Sec. VII-B: the sagittal length of the step (heading frame) moved by bisection so the
+        next apex velocity, predicted from the measured CoM state, stays in the keyframe bounds."""
+        plan = self._plan
+        k = self._step_index
+        heading = plan.footsteps[k].heading_rad
+        forward = np.array([np.cos(heading), np.sin(heading)])
+        stance = self._stance_position[:2]
+        w = self._w_now
+        # Measured state -> LIP state at the scheduled touchdown (x, v along the heading).
+        x0 = float(forward @ (self._com_now[:2] - stance))
+        v0 = float(forward @ (dcm - self._com_now[:2])) * w
+        tau = max(remaining_s, 0.0)
+        x_t = x0 * np.cosh(w * tau) + v0 / w * np.sinh(w * tau)
+        v_t = x0 * w * np.sinh(w * tau) + v0 * np.cosh(w * tau)
+        length = float(forward @ (target - stance))
+        bounded = bisect_step_length(x_t, v_t, w, length, plan.step_length_bounds_m, plan.apex_velocity_bounds_m_s)
+        return target + (bounded - length) * forward
 
     def _step_frame(self, k: int, foot: str) -> np.ndarray:
         """2x2 world-from-step rotation whose y axis points to ``foot``'s outer side."""

@@ -82,3 +82,20 @@ def test_angular_momentum_velocity_adds_the_centroidal_spin_to_the_com_velocity(
 
     v = angular_momentum_velocity(np.array([0.3, -0.1, 0.0]), np.array([2.0, 1.0, 0.5]), 20.0, 0.7)
     assert v == pytest.approx([0.3 + 1.0 / 14.0, -0.1 - 2.0 / 14.0])
+
+
+def test_bisect_step_length_keeps_a_feasible_step_and_fixes_a_too_fast_apex():
+    from qp_controller.foot_placement import bisect_step_length, next_apex_velocity
+
+    w = omega(0.65)
+    # CoM 0.25 m ahead of the stance foot at 1.09 m/s at the switch: a 0.5 m step gives ~0.5 m/s.
+    x, v = 0.25, 1.09
+    assert 0.4 < next_apex_velocity(x, v, 0.5, w) < 0.6
+    assert bisect_step_length(x, v, w, 0.5, (0.4, 0.6), (0.4, 0.6)) == pytest.approx(0.5)
+    fast = next_apex_velocity(x, v, 0.4, w)
+    assert fast > 0.6
+    length = bisect_step_length(x, v, w, 0.4, (0.4, 0.6), (0.4, 0.6))
+    assert 0.4 < length < 0.6
+    assert next_apex_velocity(x, v, length, w) == pytest.approx(0.6, abs=1e-4)
+    # Unreachable bound: the nearest end of the length range.
+    assert bisect_step_length(x, 3.0, w, 0.5, (0.4, 0.6), (0.4, 0.6)) == pytest.approx(0.6)
