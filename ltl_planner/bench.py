@@ -9,6 +9,7 @@ on the same lattice for env1 so that the cost can be compared with the optimum.
 import argparse
 import json
 import math
+import os
 import platform
 import time
 from pathlib import Path
@@ -29,9 +30,17 @@ PAPER = {
 }
 
 
-def _row(result) -> dict:
+def _row(result, cpu_s=None) -> dict:
     return {"status": result.status, "cost": result.cost, "expanded_nodes": result.expanded_nodes,
-            "planning_time_s": result.planning_time_s, "steps": result.num_steps, "reason": result.reason}
+            "planning_time_s": result.planning_time_s, "cpu_time_s": cpu_s, "steps": result.num_steps,
+            "reason": result.reason}
+
+
+def _timed_plan(*args, **kwargs):
+    """plan() and the process CPU time it used [s] (other processes on the machine inflate wall time)."""
+    started = time.process_time()
+    result = plan(*args, **kwargs)
+    return result, time.process_time() - started
 
 
 def main(argv=None) -> int:
@@ -39,9 +48,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="bench", help="output folder (default bench/)")
     parser.add_argument("--timeout-s", type=float, default=120.0, help="per-case search limit [s]")
-    parser.add_argument("--baseline-budget", type=int, default=200000,
+    parser.add_argument("--baseline-budget", type=int, default=1000000,
                         help="node budget of the paper-faithful baseline (expansions)")
-    parser.add_argument("--baseline-time-s", type=float, default=10.0,
+    parser.add_argument("--baseline-time-s", type=float, default=20.0,
                         help="time budget of the paper-faithful baseline per case [s]")
     parser.add_argument("--uniform-timeout-s", type=float, default=120.0,
                         help="limit of the uniform-cost optimum runs on env1 [s]")
@@ -54,14 +63,16 @@ def main(argv=None) -> int:
         env = Environment.from_yaml(resolve(env_name, "environments"))
         for scenario in ("scn1", "scn2"):
             for task in ("phi1", "phi2"):
-                ours = plan(env, tasks[task], scenario=scenario, heuristic="levelset", timeout_s=args.timeout_s)
-                row = {"env": env_name, "scenario": scenario, "task": task, "ours": _row(ours),
+                ours, cpu = _timed_plan(env, tasks[task], scenario=scenario, heuristic="levelset",
+                                        timeout_s=args.timeout_s)
+                row = {"env": env_name, "scenario": scenario, "task": task, "ours": _row(ours, cpu),
                        "paper": dict(zip(("cost", "expanded_nodes", "planning_time_s"),
                                          PAPER.get((env_name, scenario, task), (None,) * 3)))}
                 if ours.status == "succeeded" and not args.skip_baseline:
-                    base = plan(env, tasks[task], scenario=scenario, heuristic="nearest", duplicate_detection=False,
-                                max_expansions=args.baseline_budget, timeout_s=args.baseline_time_s)
-                    row["baseline"] = _row(base)
+                    base, cpu = _timed_plan(env, tasks[task], scenario=scenario, heuristic="nearest",
+                                            duplicate_detection=False, max_expansions=args.baseline_budget,
+                                            timeout_s=args.baseline_time_s)
+                    row["baseline"] = _row(base, cpu)
                     row["baseline"]["budget_exhausted"] = base.status != "succeeded"
                     row["baseline"]["exhausted"] = ("" if base.status == "succeeded" else
                                                     "nodes" if "budget" in base.reason else "time")
@@ -75,6 +86,7 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     meta = {"machine": platform.processor() or platform.machine(), "python": platform.python_version(),
             "date": time.strftime("%Y-%m-%d %H:%M"), "baseline_budget": args.baseline_budget,
+            "load_average_1min_at_end": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
             "baseline_time_s": args.baseline_time_s}
     (out / "table1.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1, default=str))
     (out / "table1.md").write_text(_markdown(rows, meta))
@@ -113,11 +125,13 @@ def _markdown(rows, meta) -> str:
         f"the paper gives no coordinates, so costs are not comparable in absolute value). Baseline = "
         f"paper-faithful A* (nearest-set heuristic, no duplicate detection) with a budget of "
         f"{meta['baseline_budget']} expansions and {meta['baseline_time_s']} s per case, same machine, same "
-        f"run; where it exhausts a budget (N = nodes, T = time) the ratios are lower bounds (marked >=).",
+        f"run; where it exhausts a budget (N = nodes, T = time) the ratios are lower bounds (marked >=). "
+        f"Times are wall clock; CPU is this process's CPU time (1-min load average at the end of the run: "
+        f"{_fmt(meta.get('load_average_1min_at_end'), 2)} on this machine's {os.cpu_count()} cores).",
         "",
-        "| env | scn | task | cost | expanded | time [s] | paper cost | paper expanded | paper time [s] "
+        "| env | scn | task | cost | expanded | time [s] | CPU [s] | paper cost | paper expanded | paper time [s] "
         "| baseline expanded | baseline time [s] | expansions ratio | speed-up | uniform-cost cost |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
         o, p = row["ours"], row["paper"]
@@ -133,7 +147,7 @@ def _markdown(rows, meta) -> str:
         uniform = "-" if u is None else f"{_fmt(u['cost'])} ({u['status']}, {u['expanded_nodes']} exp)"
         lines.append(
             f"| {row['env']} | {row['scenario']} | {row['task']} | {_fmt(o['cost'])} | {o['expanded_nodes']} | "
-            f"{o['planning_time_s']:.3f} | {_fmt(p['cost'])} | {_fmt(p['expanded_nodes'])} | "
+            f"{o['planning_time_s']:.3f} | {_fmt(o.get('cpu_time_s'))} | {_fmt(p['cost'])} | {_fmt(p['expanded_nodes'])} | "
             f"{_fmt(p['planning_time_s'])} | {base_exp} | {base_time} | {ratio} | {speed} | {uniform} |")
     total = sum(r["ours"]["planning_time_s"] for r in rows)
     lines += ["", f"Total planning time of the {len(rows)} cases: {total:.2f} s (paper: about 270 s).", ""]
@@ -149,7 +163,8 @@ def _targets(rows, total) -> list:
     feasible = [r for r in rows if r["ours"]["status"] == "succeeded"]
     infeasible = [r for r in rows if r["ours"]["status"] == "infeasible"]
     lines = ["Targets of issue 4 against this run:", "",
-             f"* all cases under 5 s together: {total:.2f} s, {verdict(total < 5.0)}"]
+             f"* all 12 cases under 5 s together: {len(rows)} cases took {total:.2f} s, "
+             f"{verdict(total < 5.0 and len(rows) == 12)}"]
     ratios = []
     for r in feasible:
         b = r.get("baseline")
