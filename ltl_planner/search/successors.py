@@ -207,25 +207,30 @@ class SuccessorGenerator:
         if not groups:
             return []
         c, s = math.cos(node.heading), math.sin(node.heading)
-        xs = node.x + c * samples
-        ys = node.y + s * samples
         # Bounding box of the samples from the segment they lie on (a superset: only a prefilter).
         ex, ey = reach * c, reach * s
         x_lo, x_hi = (node.x + ex, node.x) if ex < 0 else (node.x, node.x + ex)
         y_lo, y_hi = (node.y + ey, node.y) if ey < 0 else (node.y, node.y + ey)
-        bad = None
         x0, y0, x1, y1 = self.inner
-        if x_lo < x0 or x_hi > x1 or y_lo < y0 or y_hi > y1:
-            bad = (xs < x0) | (xs > x1) | (ys < y0) | (ys > y1)
-        for ox0, oy0, ox1, oy1 in self.obstacle_boxes:
-            # Only obstacles meeting the samples' bounding box can be hit (most expansions: none).
-            if ox0 <= x_hi and x_lo <= ox1 and oy0 <= y_hi and y_lo <= oy1:
+        near_edge = x_lo < x0 or x_hi > x1 or y_lo < y0 or y_hi > y1
+        obstacles = [b for b in self.obstacle_boxes if b[0] <= x_hi and x_lo <= b[2] and b[1] <= y_hi and y_lo <= b[3]]
+        regions = [t for t in self.region_tests
+                   if t[1][0] <= x_hi and x_lo <= t[1][2] and t[1][1] <= y_hi and y_lo <= t[1][3]]
+        bad_group = None
+        masks = None
+        if near_edge or obstacles or regions:
+            # Only now are the world samples needed (most expansions are far from everything).
+            xs = node.x + c * samples
+            ys = node.y + s * samples
+            bad = None
+            if near_edge:
+                bad = (xs < x0) | (xs > x1) | (ys < y0) | (ys > y1)
+            for ox0, oy0, ox1, oy1 in obstacles:
                 hit = (xs >= ox0) & (xs <= ox1) & (ys >= oy0) & (ys <= oy1)
                 bad = hit if bad is None else bad | hit
-        bad_group = None if bad is None else np.logical_or.reduceat(bad, starts[:-1])
-        masks = None
-        for bit, (rx0, ry0, rx1, ry1), polygon in self.region_tests:
-            if rx0 <= x_hi and x_lo <= rx1 and ry0 <= y_hi and y_lo <= ry1:
+            if bad is not None:
+                bad_group = np.logical_or.reduceat(bad, starts[:-1])
+            for bit, (rx0, ry0, rx1, ry1), polygon in regions:
                 inside = polygon.contains(xs, ys) if polygon is not None else (
                     (xs >= rx0) & (xs <= rx1) & (ys >= ry0) & (ys <= ry1))
                 if masks is None:
