@@ -11,6 +11,7 @@ final status: succeeded, infeasible, rejected, failed or preempted.
 """
 
 import sys
+import threading
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
@@ -69,6 +70,7 @@ class PlannerNode(Node):
         )
 
         self._next_job_id = 1
+        self._publish_lock = threading.Lock()
         self._worker = PlanningWorker(
             WorkerConfig(
                 environment_path=str(environment_path),
@@ -111,6 +113,12 @@ class PlannerNode(Node):
         self._publish_outcome(outcome)
 
     def _publish_outcome(self, outcome: PlanOutcome) -> None:
+        # Called from the executor and from worker reader threads: one at a time, so statuses go
+        # out in the order they were decided.
+        with self._publish_lock:
+            self._publish_outcome_locked(outcome)
+
+    def _publish_outcome_locked(self, outcome: PlanOutcome) -> None:
         stamp = self._now()
         if outcome.state == SUCCEEDED:
             # Plan before status: whoever waits for `succeeded` finds the plan already latched.

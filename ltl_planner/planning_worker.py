@@ -17,6 +17,7 @@ Run as ``python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURIST
 
 import os
 import pickle
+import queue
 import signal
 import struct
 import subprocess
@@ -130,6 +131,11 @@ class PlanningProcess:
         )
         self._reader = threading.Thread(target=self._read_outcomes, name="planning-worker-reader", daemon=True)
         self._reader.start()
+        # Frames go through a queue and a writer thread: a worker still importing (or a full
+        # pipe) must never block the caller, which is the node's executor.
+        self._outbox = queue.SimpleQueue()
+        self._writer = threading.Thread(target=self._write_frames, name="planning-worker-writer", daemon=True)
+        self._writer.start()
 
     @property
     def pid(self) -> int:
@@ -137,17 +143,25 @@ class PlanningProcess:
         return self._process.pid
 
     def send(self, frame) -> None:
-        """Write a PlanningJob or CancelJob; a dead worker's broken pipe is reported by on_exit."""
+        """Queue a PlanningJob or CancelJob for the worker; returns at once."""
         if isinstance(frame, PlanningJob):
             self.pending.append(frame)
-        try:
-            _write_frame(self._process.stdin, frame)
-        except (BrokenPipeError, OSError):
-            pass
+        self._outbox.put(frame)
+
+    def _write_frames(self) -> None:
+        while True:
+            frame = self._outbox.get()
+            if frame is None:
+                return
+            try:
+                _write_frame(self._process.stdin, frame)
+            except (BrokenPipeError, OSError):
+                return  # the worker died; on_exit reports it
 
     def kill(self) -> None:
         """Stop the worker now (SIGKILL, not waited for: the reader thread reaps it)."""
         self.killed = True
+        self._outbox.put(None)
         if self._process.poll() is None:
             self._process.kill()
 
@@ -325,8 +339,6 @@ def _limit_memory(memory_limit_mb: int) -> None:
 
 def worker_main(argv: list) -> int:
     """Child side: load the environment once, then answer jobs in order until stdin closes."""
-    import queue
-
     environment_path, scenario, heuristic, memory_limit_mb = argv[0], argv[1], argv[2], int(argv[3])
     # Keep a private stdout for frames; library prints go to stderr.
     frames_out = os.fdopen(os.dup(1), "wb", buffering=0)

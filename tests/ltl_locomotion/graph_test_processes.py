@@ -126,7 +126,9 @@ class TaskClient:
         self._lock = threading.Lock()
         status_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.node.create_subscription(PlannerStatus, "/planner/status", self._on_status, status_qos)
+        self.status_subscription = self.node.create_subscription(
+            PlannerStatus, "/planner/status", self._on_status, status_qos
+        )
         self.publisher = self.node.create_publisher(String, "/task", 10)
         self._executor = SingleThreadedExecutor(context=self.context)
         self._executor.add_node(self.node)
@@ -138,12 +140,15 @@ class TaskClient:
             self.statuses.append((time.monotonic(), message))
 
     def wait_for_planner(self, timeout_s: float) -> None:
-        """Wait until the planner's /task subscription has matched."""
+        """Wait until the planner's /task subscription and its /planner/status publisher have matched ours."""
         deadline = time.monotonic() + timeout_s
-        while self.publisher.get_subscription_count() == 0:
+        while self.publisher.get_subscription_count() == 0 or self.status_subscription.get_publisher_count() == 0:
             if time.monotonic() > deadline:
                 raise AssertionError(f"planner did not subscribe to /task within {timeout_s} s")
             time.sleep(0.05)
+        # Our side sees the match first; until the planner's side has matched us too, a burst
+        # larger than the writer's history (10) would lose its first tasks.
+        time.sleep(0.5)
 
     def send(self, formula: str) -> float:
         """Publish a task; return the monotonic send time."""

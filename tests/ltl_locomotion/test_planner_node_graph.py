@@ -116,6 +116,7 @@ def test_a_burst_of_tasks_gets_exactly_one_final_status_each(planner_graph):
     for _, status in client.statuses:
         if status.state in FINAL:
             finals.setdefault(status.task, []).append(status.state)
-    assert sorted(finals) == sorted(tasks)
+    missing = [(i, task[:20]) for i, task in enumerate(tasks) if task not in finals]
+    assert not missing, f"no final status for tasks {missing}; planner log:\n{_process.text()[-3000:]}"
     assert all(len(states) == 1 for states in finals.values()), finals
     assert set(state for states in finals.values() for state in states) <= {"rejected", "preempted", "succeeded"}
