@@ -85,6 +85,7 @@ class ControllerConfig:
     adapt_step_timing: bool = True
     relative_placement: bool = False
     balance_steps: int = 12
+    step_double_support_s: float = 0.0
     balance_step_duration_s: float = 0.4
     placement_integral_gain: float = 0.0
     prediction_bias_rate: float = 0.5
@@ -197,8 +198,10 @@ class WalkingController:
         self._plan_start_s = observation.time_s + self.config.stop_ticks * self.config.time_step_s
         self._step_start_s = 0.0
         self._duration_override = None
+        self._swing_start_s = 0.0
+        self._double_support_until_s = 0.0
         self._dcm_error_integral = np.zeros(2)
-        self._prediction_bias = np.zeros(2)
+        self._prediction_bias = {foot: np.zeros(2) for foot in FEET}
         self._last_prediction = None
         self._dcm_now = np.zeros(2)
         self._com_now = np.zeros(3)
@@ -326,6 +329,8 @@ class WalkingController:
         # ---- phase transitions
         if self._phase == diag.PHASE_DOUBLE_SUPPORT and self._step_index == 2 and t >= steps[1].touchdown_time_s:
             self._begin_single_support(t)
+        elif self._phase == diag.PHASE_DOUBLE_SUPPORT and self._step_index > 2 and t >= self._double_support_until_s:
+            self._begin_single_support(t, keep_step_start=True)
         if self._phase in (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT):
             swing_foot = self._swing_foot()
             duration = self._step_duration()
@@ -356,13 +361,17 @@ class WalkingController:
             foot_accel[swing_foot] = swing_accel
         else:
             a, b = self._stance_position[:2], self._other_position[:2]
-            if self._phase == diag.PHASE_DOUBLE_SUPPORT:
-                target = self._nominal_dcm[1] if self._step_index == 2 else _closest_on_segment(dcm, a, b)
+            if self._phase == diag.PHASE_DOUBLE_SUPPORT and self._step_index > 2:
+                # Between steps: the LIP about the new stance foot, as the placement law assumed.
+                r = self._stance_position
             else:
-                target = _closest_on_segment(dcm, a, b)
-            desired = dcm + cfg.dcm_gain * (dcm - target) / self._w
-            r_xy = _closest_on_segment(desired, a, b)
-            r = np.array([r_xy[0], r_xy[1], 0.5 * (self._stance_position[2] + self._other_position[2])])
+                if self._phase == diag.PHASE_DOUBLE_SUPPORT:
+                    target = self._nominal_dcm[1] if self._step_index == 2 else _closest_on_segment(dcm, a, b)
+                else:
+                    target = _closest_on_segment(dcm, a, b)
+                desired = dcm + cfg.dcm_gain * (dcm - target) / self._w
+                r_xy = _closest_on_segment(desired, a, b)
+                r = np.array([r_xy[0], r_xy[1], 0.5 * (self._stance_position[2] + self._other_position[2])])
         gain = (GRAVITY_M_S2 + z_acc) / max(com[2] - r[2], 0.2)
         com_acc = np.array([gain * (com[0] - r[0]), gain * (com[1] - r[1]), z_acc])
         # ---- base attitude and posture
@@ -417,10 +426,12 @@ class WalkingController:
             return steps[k - 1].heading_rad + blend * (steps[k].heading_rad - steps[k - 1].heading_rad)
         return steps[min(k, len(steps) - 1) - 1].heading_rad if self._phase == diag.PHASE_DOUBLE_SUPPORT else steps[-1].heading_rad
 
-    def _begin_single_support(self, t: float) -> None:
+    def _begin_single_support(self, t: float, keep_step_start: bool = False) -> None:
         self._phase = diag.PHASE_SINGLE_SUPPORT_LEFT if self._stance_foot == FEET[0] else diag.PHASE_SINGLE_SUPPORT_RIGHT
-        self._step_start_s = t
-        self._duration_override = None
+        if not keep_step_start:
+            self._step_start_s = t
+            self._duration_override = None
+        self._swing_start_s = t
         self._swing_start = self._other_position.copy()
         self._swing_target = np.array(self._plan.footsteps[self._step_index].position_in_world, dtype=float)
 
@@ -439,8 +450,10 @@ class WalkingController:
             if self._plan.terrain_height_m is not None:
                 xy = keep_on_level(nominal[:2], xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m)
             self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
+        # The swing starts after the step's double support (if any) and ends at the scheduled touchdown.
+        lift_off_delay = self._swing_start_s - self._step_start_s
         sample = swing_sample_timed(
-            self._swing_start, self._swing_target, elapsed, duration, cfg.swing_clearance_m,
+            self._swing_start, self._swing_target, elapsed - lift_off_delay, duration - lift_off_delay, cfg.swing_clearance_m,
             cfg.swing_apex_phase, cfg.swing_horizontal_end_phase, cfg.touchdown_speed_m_s,
         )
         velocity_ref = sample.velocity_in_world
@@ -461,7 +474,7 @@ class WalkingController:
         raw_prediction = predict_dcm(stance, dcm, remaining_s, self._w_now)
         self._last_prediction = raw_prediction
         # Remove the LIP prediction's measured bias (legs are not massless), learnt step to step.
-        predicted = raw_prediction - self._step_frame(k, swing_foot) @ self._prediction_bias
+        predicted = raw_prediction - self._heading_frame(k) @ self._prediction_bias[swing_foot]
         gain = offset_decay_gain(self._w, self._duration_after(k), cfg.placement_decay_per_step)
         if cfg.relative_placement:
             # Nominal step u* and touchdown DCM offset b* relative to the stance foot: the law then
@@ -501,6 +514,12 @@ class WalkingController:
         bounded = bisect_step_length(x_t, v_t, w, length, plan.step_length_bounds_m, plan.apex_velocity_bounds_m_s)
         return target + (bounded - length) * forward
 
+    def _heading_frame(self, k: int) -> np.ndarray:
+        """2x2 world-from-heading rotation of step k."""
+        heading = self._plan.footsteps[k].heading_rad
+        c, s = np.cos(heading), np.sin(heading)
+        return np.array([[c, -s], [s, c]])
+
     def _step_frame(self, k: int, foot: str) -> np.ndarray:
         """2x2 world-from-step rotation whose y axis points to ``foot``'s outer side."""
         heading = self._plan.footsteps[k].heading_rad
@@ -517,12 +536,13 @@ class WalkingController:
 
     def _learn_prediction_bias(self, k: int, foot: str) -> None:
         """Low-pass estimate of (last prediction before the target froze) - (DCM at touchdown), in
-        the step frame with the lateral axis signed by side, clipped to ``prediction_bias_max_m``."""
+        the step's heading frame, one per landing foot (so that both a side-alternating and a
+        constant sideways bias are learnt), clipped to ``prediction_bias_max_m``."""
         if self._last_prediction is None or self.config.prediction_bias_rate <= 0.0:
             return
-        sample = self._step_frame(k, foot).T @ (self._last_prediction - self._dcm_now)
+        sample = self._heading_frame(k).T @ (self._last_prediction - self._dcm_now)
         rate, limit = self.config.prediction_bias_rate, self.config.prediction_bias_max_m
-        self._prediction_bias = np.clip((1.0 - rate) * self._prediction_bias + rate * sample, -limit, limit)
+        self._prediction_bias[foot] = np.clip((1.0 - rate) * self._prediction_bias[foot] + rate * sample, -limit, limit)
         self._last_prediction = None
 
     def _accumulate_dcm_error(self, k: int, foot: str) -> None:
@@ -571,4 +591,11 @@ class WalkingController:
             self._step_index = k + 1
             return
         self._step_index = k + 1
+        if self.config.step_double_support_s > 0.0:
+            # Both feet on the ground for a moment: friction at two points is the only way a point-footed
+            # biped can change its yaw momentum (single support conserves it), and it absorbs the impact.
+            self._phase = diag.PHASE_DOUBLE_SUPPORT
+            self._double_support_until_s = t + self.config.step_double_support_s
+            self._duration_override = None
+            return
         self._begin_single_support(t)

@@ -9,7 +9,7 @@
 <robot name="biped">
   <link name="base">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="16.0"/>
-      <inertia ixx="0.2" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.2"/></inertial>
+      <inertia ixx="0.35" ixy="0" ixz="0" iyy="0.35" iyz="0" izz="0.6"/></inertial>
     <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
     <visual><origin xyz="0 0 0"/><geometry><box size="0.1 0.3 0.1"/></geometry></visual>
   </link>
