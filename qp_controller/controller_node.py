@@ -32,6 +32,8 @@ LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, dura
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 WAIT_TIMEOUT_S = 0.1
 FEET = ("left_foot", "right_foot")
+# A later plan is walked only if its initial contacts are this close to the feet [m].
+PLAN_START_TOLERANCE_M = 0.15
 # A foot touches the ground when its contact wrench carries more than this normal force [N].
 CONTACT_FORCE_THRESHOLD_N = 1e-6
 
@@ -173,15 +175,35 @@ class ControllerNode(Node):
             return None
         return joint_state, odometry, com, contacts
 
+    def _start_mismatch_m(self, plan) -> float:
+        """Horizontal distance from the plan's initial contacts to where the feet last touched down [m]."""
+        if not self._has_plan:
+            return 0.0  # the simulator reset the robot standing on this plan's initial contacts
+        touchdowns = self._controller.touchdown_positions_in_world
+        if len(touchdowns) < 2:
+            return float("inf")
+        landed = sorted((np.asarray(p[:2]) for p in touchdowns[-2:]), key=lambda p: (p[0], p[1]))
+        planned = sorted((np.asarray(f.position_in_world[:2]) for f in plan.footsteps[:2]), key=lambda p: (p[0], p[1]))
+        return float(max(np.linalg.norm(a - b) for a, b in zip(landed, planned)))
+
     def _answer(self, joint_state, odometry, com, contacts) -> None:
         observation = observation_from_messages(
             joint_state, odometry, contacts, (com.point.x, com.point.y, com.point.z)
         )
         if self._pending_plan is not None and (not self._has_plan or self._controller.phase in ("stop", "done")):
-            # A plan starts from the stop state; a plan arriving mid-walk waits for the end of the walk.
-            self._controller.reset(self._pending_plan, observation)
+            # A plan starts from the stop state; a plan arriving mid-walk waits for the end of the walk,
+            # and is walked only if it starts where the robot stands (the robot is never moved).
+            mismatch_m = self._start_mismatch_m(self._pending_plan)
+            if mismatch_m <= PLAN_START_TOLERANCE_M:
+                self._controller.reset(self._pending_plan, observation)
+                self._has_plan = True
+            else:
+                self.get_logger().error(
+                    f"not walking the new plan: its initial contacts are {mismatch_m:.2f} m from the feet's last "
+                    f"touchdowns (tolerance {PLAN_START_TOLERANCE_M} m); the planner plans from the environment's "
+                    "start pose, so a new task is walked only from there"
+                )
             self._pending_plan = None
-            self._has_plan = True
         if not self._has_plan:
             return
         torques, diagnostics = self._controller.compute(observation)
