@@ -175,17 +175,25 @@ def _targets(rows, total) -> list:
     if ratios:
         worst_t, worst_e = min(t for t, _, _ in ratios), min(e for _, e, _ in ratios)
         bound = " (lower bounds: the baseline exhausted its budget)" if all(x for _, _, x in ratios) else ""
-        lines.append(f"* >= 20x faster than the baseline: smallest ratio {worst_t:.2f}{bound}, {verdict(worst_t >= 20)}")
-        lines.append(f"* >= 10x fewer expansions: smallest ratio {worst_e:.2f}{bound}, {verdict(worst_e >= 10)}")
+        fast = sum(t >= 20 for t, _, _ in ratios)
+        few = sum(e >= 10 for _, e, _ in ratios)
+        lines.append(f"* >= 20x faster than the baseline: {fast} of {len(ratios)} cases, smallest ratio "
+                     f"{worst_t:.2f}{bound}, {verdict(worst_t >= 20)}")
+        lines.append(f"* >= 10x fewer expansions: {few} of {len(ratios)} cases, smallest ratio "
+                     f"{worst_e:.2f}{bound}, {verdict(worst_e >= 10)}")
     if infeasible:
         slowest = max(r["ours"]["planning_time_s"] for r in infeasible)
         lines.append(f"* infeasible cases under 50 ms: slowest {1000 * slowest:.1f} ms, {verdict(slowest < 0.05)}")
     gaps = [(r["ours"]["cost"] / r["uniform_cost"]["cost"] - 1.0) for r in feasible
             if r.get("uniform_cost", {}).get("status") == "succeeded"]
     if gaps:
-        worst = max(abs(g) for g in gaps)
         text = ", ".join(f"{100 * g:+.2f} %" for g in gaps)
-        lines.append(f"* cost within 1 % of uniform cost on the same lattice (env1): {text}, {verdict(worst <= 0.01)}")
+        above, spread = max(gaps), max(abs(g) for g in gaps)
+        lines.append(f"* cost vs uniform cost on the same lattice (env1): {text}. Never more than "
+                     f"{100 * max(above, 0.0):.2f} % costlier: {verdict(above <= 0.01)}; |gap| <= 1 %: "
+                     f"{verdict(spread <= 0.01)} (a negative gap means A* found a cheaper plan than "
+                     f"uniform cost: both keep the first state expanded per lattice cell, so neither is "
+                     f"exactly optimal, docs/planner.md)")
     return lines + [""]
 
 
