@@ -171,6 +171,17 @@ class PyBulletBackend(SimBackend):
         self._tick += 1
         return self._observe()
 
+    def apply_base_force_in_world(self, force_in_world_n: np.ndarray) -> None:
+        """Test disturbance only (sim_bridge.disturbance, never used for stabilisation): an
+        external force [N], world frame, on the base origin (= the base's centre of mass) during
+        the next step() only; PyBullet clears external forces after every stepSimulation."""
+        if self._closed:
+            raise BackendClosedError()
+        position, _ = self._client.getBasePositionAndOrientation(self._robot)
+        self._client.applyExternalForce(
+            self._robot, -1, [float(f) for f in force_in_world_n], list(position), pybullet.WORLD_FRAME
+        )
+
     def close(self) -> None:
         """Disconnect from PyBullet."""
         if not self._closed:
