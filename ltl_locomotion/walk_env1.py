@@ -28,7 +28,9 @@ def _foot_xyz(x: float, y: float, z: float, heading_rad: float, foot: str) -> np
     return np.array([x, y, z]) + side * 0.5 * STEP_WIDTH_M * left + np.array([0.0, 0.0, FOOT_RADIUS_M])
 
 
-def walking_plan_from_result(result, environment, time_scale: float = 1.0, keyframe_bounds: bool = True) -> WalkingPlan:
+def walking_plan_from_result(
+    result, environment, time_scale: float = 1.0, keyframe_bounds: bool = True, com_height_override_m: float | None = None
+) -> WalkingPlan:
     """WalkingPlan (qp_controller.plan) for a succeeded ``PlanResult`` on ``environment``.
 
     ``time_scale`` < 1 replays the same footsteps and CoM path faster (times multiplied by it,
@@ -54,6 +56,11 @@ def walking_plan_from_result(result, environment, time_scale: float = 1.0, keyfr
     com = np.array(result.com, dtype=float)
     stance_z = np.array([result.footsteps[min(int(i), len(result.footsteps) - 1)][2] for i in result.com_step_index])
     com_height_m = float(np.median(com[:, 3] - stance_z))
+    if com_height_override_m is not None:
+        # Walk the same plan with the CoM higher (the planner's 0.65 m bends this robot's knees so
+        # far on 0.5 m steps that a shank touches the ground); the reference is shifted alike.
+        com[:, 3] += com_height_override_m - com_height_m
+        com_height_m = com_height_override_m
     # Lead-in: the LIP start from rest (a small lean whose growth starts the walk), then the planner's c(t).
     lead_in = _com_samples(footsteps, com_height_m)
     lead_in = lead_in[lead_in[:, 0] < offset]
@@ -69,7 +76,10 @@ def walking_plan_from_result(result, environment, time_scale: float = 1.0, keyfr
     )
 
 
-def env1_scenario(task: str = "phi1", scenario: str = "scn1", time_scale: float = 1.0, keyframe_bounds: bool = False):
+def env1_scenario(
+    task: str = "phi1", scenario: str = "scn1", time_scale: float = 1.0, keyframe_bounds: bool = False,
+    com_height_override_m: float | None = None,
+):
     """Plan φ1 on env1 with the planner and wrap it as an ltl_walk Scenario."""
     from ltl_locomotion.walk import Scenario  # noqa: PLC0415 (walk imports this module lazily)
     from ltl_planner.environment import Environment  # noqa: PLC0415
@@ -85,4 +95,4 @@ def env1_scenario(task: str = "phi1", scenario: str = "scn1", time_scale: float 
             f"the planner did not find an env1 plan for {task} ({result.status}: {result.reason}); "
             "fix the planner or the task before walking it"
         )
-    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment, time_scale, keyframe_bounds))
+    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment, time_scale, keyframe_bounds, com_height_override_m))

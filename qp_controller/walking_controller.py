@@ -86,6 +86,9 @@ class ControllerConfig:
     relative_placement: bool = False
     balance_steps: int = 12
     step_double_support_s: float = 0.0
+    stance_hip_yaw_posture: bool = True
+    # In the inter-step double support the two contacts can exert a yaw moment: weight yaw up.
+    double_support_base_orientation_weights: tuple[float, float, float] = (1e5, 1e5, 1e5)
     balance_step_duration_s: float = 0.4
     placement_integral_gain: float = 0.0
     prediction_bias_rate: float = 0.5
@@ -265,7 +268,10 @@ class WalkingController:
         terms = compute_model_terms(self.robot, self._data, state)
         self._q, self._v = state.q, state.v
         references, errors = self._references(observation, terms)
-        problem = build_qp(self.robot, terms, references, self.config.weights)
+        weights = self.config.weights
+        if self._phase == diag.PHASE_DOUBLE_SUPPORT and self._step_index > 2:
+            weights = replace(weights, base_orientation=self.config.double_support_base_orientation_weights)
+        problem = build_qp(self.robot, terms, references, weights)
         solution = solve_qp(problem, self._solver)
         if not solution.found:
             return self._safe(observation, start, solution.status, solution.solve_time_s, solution.iterations, errors)
@@ -387,7 +393,13 @@ class WalkingController:
             if name.endswith("knee"):
                 q_nominal[i] = cfg.knee_posture_rad
             elif name.endswith("hip_yaw"):
-                q_nominal[i] = float(np.angle(np.exp(1j * (heading - base_yaw))))
+                # Align the leg with the heading; a stance leg spins freely about its point
+                # contact, so pulling its hip yaw only spins the leg (optionally left free).
+                on_stance_leg = swing_foot is None or not name.startswith(swing_foot.split("_")[0])
+                if on_stance_leg and not cfg.stance_hip_yaw_posture:
+                    q_nominal[i] = terms.joint_positions_rad[i]
+                else:
+                    q_nominal[i] = float(np.angle(np.exp(1j * (heading - base_yaw))))
             else:
                 q_nominal[i] = terms.joint_positions_rad[i]
         posture = cfg.posture_kp * (q_nominal - terms.joint_positions_rad) - cfg.posture_kd * terms.joint_velocities_rad_s
