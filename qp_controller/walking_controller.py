@@ -75,6 +75,8 @@ class ControllerConfig:
     swing_horizontal_end_phase: float = 0.85
     base_kp: float = 150.0
     base_kd: float = 25.0
+    base_yaw_kp: float = 10.0
+    base_yaw_kd: float = 4.0
     posture_kp: float = 50.0
     posture_kd: float = 10.0
     knee_posture_rad: float = 0.6
@@ -386,7 +388,12 @@ class WalkingController:
         R = terms.world_R_base
         error_world = R @ pin.log3(R.T @ R_des)
         omega_world = R @ terms.base_angular_velocity_in_base
-        alpha_world = cfg.base_kp * error_world - cfg.base_kd * omega_world
+        # Roll and pitch firmly; yaw with its own (softer) gains: in single support the yaw momentum
+        # about the point contact is conserved, so the swing leg makes the base yaw oscillate each
+        # step, and a stiff yaw loop would buy yaw moment with off-LIP horizontal forces.
+        kp = np.array([cfg.base_kp, cfg.base_kp, cfg.base_yaw_kp])
+        kd = np.array([cfg.base_kd, cfg.base_kd, cfg.base_yaw_kd])
+        alpha_world = kp * error_world - kd * omega_world
         base_yaw = float(np.arctan2(R[1, 0], R[0, 0]))
         q_nominal = np.zeros(self.robot.n_actuated)
         for i, name in enumerate(self.robot.joint_names):
