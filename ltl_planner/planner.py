@@ -23,13 +23,14 @@ from ltl_planner.search.lattice import Lattice
 from ltl_planner.search.successors import AutomatonRunner, SearchNode, SuccessorGenerator
 from ltl_planner.search.turn_bound import TurnBound
 
-HEURISTICS = ("none", "nearest", "levelset_euclidean", "product", "levelset", "levelset_turn")
+HEURISTICS = ("none", "nearest", "levelset_euclidean", "product", "levelset_distance", "levelset")
 # Eq. (18): R = diag(3.33, 0) on u = (delta psi, l), G = 0 on v.
 R_MATRIX = np.diag([3.33, 0.0])
 G_MATRIX = np.zeros((3, 3))
 LEFT, RIGHT = 0, 1
-# Heuristics that add the turning lower bound (search/turn_bound.py) to their distance bound.
-_WITH_TURN = ("levelset_turn",)
+# Heuristics that add the turning lower bound (search/turn_bound.py) to their distance bound;
+# "levelset_distance" is the same distance bound (max of product and level-set) without it.
+_WITH_TURN = ("levelset",)
 
 
 @dataclass(frozen=True)
@@ -202,7 +203,7 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
         def h(node):
             value = grid_value(node.q, node.x, node.y)
             if turn is not None and value != math.inf:
-                value += turn.value(node.q, node.x, node.y, node.heading)
+                value += turn.chain_value(node.q, node.x, node.y, node.heading)
             return value
 
         remaining = None if timeout_s is None else max(timeout_s - (time.perf_counter() - started), 0.0)

@@ -20,6 +20,7 @@ triggering letter m != 0 needs the CoM inside a region of one of m's proposition
 empty letter itself triggers, T_q is almost everywhere and the bound is 0.
 """
 
+import itertools
 import math
 
 
@@ -36,21 +37,84 @@ class TurnBound:
                 b = region.shape.bounding_box
                 boxes.append((b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1]))
             boxes_of_bit.append(boxes)
+        def covering(q, targets):
+            """Boxes covering the points whose letter moves q into ``targets``; None = everywhere.
+
+            A letter m != 0 needs the CoM inside one region of every proposition of m at once,
+            so A_m is covered by the non-empty intersections of one bounding box per bit.
+            """
+            triggering = [m for m, t in enumerate(table[q]) if t in targets]
+            if 0 in triggering:
+                return None
+            boxes = set()
+            for m in triggering:
+                choices = [boxes_of_bit[i] for i in range(len(props)) if m >> i & 1]
+                for combo in itertools.product(*choices):
+                    box = (max(b[0] for b in combo), max(b[1] for b in combo),
+                           min(b[2] for b in combo), min(b[3] for b in combo))
+                    if box[0] <= box[2] and box[1] <= box[3]:
+                        boxes.add(box)
+            return sorted(boxes)
+
         self.boxes = []  # per q: list of boxes, or None (no bound: q accepting or empty letter triggers)
+        self.next_boxes = []  # per q: [(boxes reaching q2, boxes where q2 changes or None)]
         for q in range(dfa.num_states):
             if dfa.is_accepting(q) or dfa.is_sink(q):
                 self.boxes.append(None)
+                self.next_boxes.append(None)
                 continue
-            triggering = [m for m, t in enumerate(table[q]) if t != q and not dfa.is_sink(t)]
-            if 0 in triggering:
-                self.boxes.append(None)
-                continue
-            bits = set()
-            for m in triggering:
-                # A smallest covering: the bit with the fewest regions (any one bit covers A_m).
-                candidates = [i for i in range(len(props)) if m >> i & 1]
-                bits.add(min(candidates, key=lambda i: len(boxes_of_bit[i])))
-            self.boxes.append([box for i in sorted(bits) for box in boxes_of_bit[i]])
+            successors = {t for t in table[q] if t != q and not dfa.is_sink(t)}
+            self.boxes.append(covering(q, successors))
+            pairs = []
+            for q2 in sorted(successors):
+                later = None if dfa.is_accepting(q2) else covering(
+                    q2, {t for t in table[q2] if t != q2 and not dfa.is_sink(t)})
+                pairs.append((covering(q, {q2}), later))
+            self.next_boxes.append(None if any(first is None for first, _ in pairs) else pairs)
+
+    def chain_value(self, q: int, x: float, y: float, heading_rad: float) -> float:
+        """Two events: R_00 delta_min times min over q -> q2 of the turn into the boxes B1 of
+        q -> q2 plus the smallest angle between the directions into B1 and the directions of
+        B2 - B1 (Minkowski difference), B2 the boxes where q2 changes.
+
+        Total turning of a polyline is at least that of any inscribed polyline (dropping a
+        vertex never adds turning), so with t1 the first event and t2 the next one it is at
+        least angle(psi, t1 - p) + angle(t1 - p, t2 - t1); each term is bounded below
+        separately over t1 in B1, t2 in B2, which keeps the sum a lower bound.
+        """
+        pairs = self.next_boxes[q]
+        if pairs is None:
+            return self.value(q, x, y, heading_rad)
+        best = math.inf
+        for first, later in pairs:
+            for b1 in first:
+                turn = self._box_turn(x, y, heading_rad, b1)
+                if turn >= best:
+                    continue
+                gap = 0.0
+                if later:
+                    arc1 = _arc(x, y, b1)
+                    gap = math.pi
+                    for b2 in later:
+                        m = (b2[0] - b1[2], b2[1] - b1[3], b2[2] - b1[0], b2[3] - b1[1])
+                        gap = min(gap, _arc_gap(arc1, _arc(0.0, 0.0, m)))
+                        if gap == 0.0:
+                            break
+                best = min(best, turn + gap)
+        return self.cost_per_rad * best
+
+    def _box_turn(self, x, y, heading_rad, box) -> float:
+        x0, y0, x1, y1 = box
+        if x0 <= x <= x1 and y0 <= y <= y1:
+            return 0.0
+        c, s = math.cos(heading_rad), math.sin(heading_rad)
+        if _ray_hits_box(x, y, c, s, x0, y0, x1, y1):
+            return 0.0
+        best = math.pi
+        for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1)):
+            dx, dy = cx - x, cy - y
+            best = min(best, abs(math.atan2(c * dy - s * dx, c * dx + s * dy)))
+        return best
 
     def value(self, q: int, x: float, y: float, heading_rad: float) -> float:
         """R_00 delta_min times the smallest angle from ``heading_rad`` to a box of T_q [cost]."""
@@ -88,3 +152,23 @@ def _ray_hits_box(x, y, c, s, x0, y0, x1, y1) -> bool:
         if t_lo > t_hi:
             return False
     return True
+
+
+def _arc(x, y, box):
+    """(centre direction, half width) of the directions from (x, y) into ``box``; None when inside."""
+    x0, y0, x1, y1 = box
+    if x0 <= x <= x1 and y0 <= y <= y1:
+        return None
+    mid = math.atan2((y0 + y1) / 2 - y, (x0 + x1) / 2 - x)
+    rel = [math.remainder(math.atan2(cy - y, cx - x) - mid, 2 * math.pi)
+           for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1))]
+    lo, hi = min(rel), max(rel)
+    return (mid + (lo + hi) / 2, (hi - lo) / 2)
+
+
+def _arc_gap(a, b) -> float:
+    """Smallest angle between a direction of arc a and one of arc b (0 when either is all directions)."""
+    if a is None or b is None:
+        return 0.0
+    apart = abs(math.remainder(a[0] - b[0], 2 * math.pi))
+    return max(0.0, apart - a[1] - b[1])

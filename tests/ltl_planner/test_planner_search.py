@@ -54,7 +54,7 @@ def recheck(env, result):
     assert np.array_equal(result.com_automaton_states[-1:], [q])
 
 
-@pytest.mark.parametrize("heuristic", ["levelset", "product", "levelset_euclidean", "nearest"])
+@pytest.mark.parametrize("heuristic", ["levelset", "levelset_distance", "product", "levelset_euclidean", "nearest"])
 def test_astar_cost_equals_uniform_cost_on_an_exact_lattice(small, heuristic):
     uniform = plan(small, TASK, heuristic="none", lattice=EXACT)
     informed = plan(small, TASK, heuristic=heuristic, lattice=EXACT)
