@@ -10,11 +10,26 @@ becomes a PlanOutcome with a state and a detail that names the problem and the f
 - the A* search finds no plan                   -> infeasible, with the planner's reason.
 """
 
+import re
 import time
 
 from ltl_planner.automaton import AutomatonError, LtlSyntaxError, translate
 from ltl_planner.plan_outcome import FAILED, INFEASIBLE, REJECTED, SUCCEEDED, PlanOutcome
 from ltl_planner.planner_result_adapter import outcome_from_planner_result
+
+
+def _glued_operator_note(task: str, unknown: list) -> str:
+    # Spot syntax reads `Xray` as X ray: a user who meant a proposition `Xray` needs to know why the
+    # message names `ray`.
+    notes = []
+    for name in unknown:
+        match = re.search(r"(?<![A-Za-z0-9_])([FGX]+)" + re.escape(name) + r"(?![A-Za-z0-9_])", task)
+        if match:
+            glued = match.group(0)
+            notes.append(f"'{glued}' reads as {' '.join(match.group(1))} {name}")
+    if not notes:
+        return ""
+    return f" ({'; '.join(notes)}: F, G and X glue to the name that follows)"
 
 
 class TaskSolver:
@@ -58,7 +73,7 @@ class TaskSolver:
             return answer(
                 REJECTED,
                 f"unknown propositions {', '.join(unknown)}: environment '{self.environment.name}' defines "
-                f"{', '.join(known)}; fix: use only these names",
+                f"{', '.join(known)}; fix: use only these names{_glued_operator_note(task, unknown)}",
                 automaton_states=dfa.num_states,
             )
         if dfa.is_unsatisfiable:
