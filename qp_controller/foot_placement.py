@@ -126,8 +126,8 @@ def clamp_to_reach(
         max_forward = max(max_forward, nominal[0] + nominal_margin_m)
         min_lateral = max(min(min_lateral, side * nominal[1] - nominal_margin_m), 0.0)
         max_lateral = max(max_lateral, side * nominal[1] + nominal_margin_m)
-    local[0] = np.clip(local[0], min_forward, max_forward)
-    local[1] = side * np.clip(side * local[1], min_lateral, max_lateral)
+    local[0] = min(max(local[0], min_forward), max_forward)
+    local[1] = side * min(max(side * local[1], min_lateral), max_lateral)
     return stance_xy + to_local.T @ local
 
 

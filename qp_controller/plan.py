@@ -80,9 +80,17 @@ class WalkingPlan:
         return self.footsteps[-1].touchdown_time_s
 
     def com_reference_at(self, time_s: float) -> tuple[np.ndarray, np.ndarray]:
-        """Planned CoM position [m] and velocity [m/s] in world at ``time_s`` (linear interpolation)."""
+        """Planned CoM position [m] and velocity [m/s] in world at ``time_s`` (linear interpolation,
+        held constant outside the samples)."""
         samples = self.com_samples_in_world
-        t = samples[:, 0]
-        position = np.array([np.interp(time_s, t, samples[:, 1 + i]) for i in range(3)])
-        velocity = np.array([np.interp(time_s, t, samples[:, 4 + i]) for i in range(3)])
-        return position, velocity
+        times = samples[:, 0]
+        index = int(np.searchsorted(times, time_s))
+        if index <= 0:
+            row = samples[0]
+        elif index >= len(times):
+            row = samples[-1]
+        else:
+            before, after = samples[index - 1], samples[index]
+            weight = (time_s - before[0]) / (after[0] - before[0]) if after[0] > before[0] else 1.0
+            row = before + weight * (after - before)
+        return row[1:4].copy(), row[4:7].copy()

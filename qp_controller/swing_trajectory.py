@@ -97,7 +97,7 @@ def swing_sample_timed(
     reference keeps descending at that speed until contact is detected.
     """
     phase = elapsed_s / duration_s
-    horizontal = float(np.clip(phase / horizontal_end_phase, 0.0, 1.0))
+    horizontal = min(max(phase / horizontal_end_phase, 0.0), 1.0)
     s, ds, dds = _bang_bang(horizontal)
     rate = 1.0 / (horizontal_end_phase * duration_s)
     delta = target_in_world - start_in_world

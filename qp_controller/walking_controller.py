@@ -131,9 +131,14 @@ def _yaw_matrix(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def _unit_clamp(value: float) -> float:
+    """``value`` limited to [0, 1] (plain Python: np.clip on a scalar is slow in the 1 kHz loop)."""
+    return 0.0 if value < 0.0 else 1.0 if value > 1.0 else value
+
+
 def _closest_on_segment(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     d = b - a
-    t = float(np.clip(np.dot(point - a, d) / max(np.dot(d, d), 1e-12), 0.0, 1.0))
+    t = _unit_clamp(float(np.dot(point - a, d)) / max(float(np.dot(d, d)), 1e-12))
     return a + t * d
 
 
@@ -354,9 +359,9 @@ class WalkingController:
         # ---- CoM height reference
         stance_z = self._stance_position[2]
         if self._phase in (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT):
-            blend = float(np.clip((t - self._step_start_s) / self._step_duration(), 0.0, 1.0))
+            blend = _unit_clamp((t - self._step_start_s) / self._step_duration())
         else:
-            blend = float(np.clip((t - self._step_start_s) / 0.4, 0.0, 1.0))
+            blend = _unit_clamp((t - self._step_start_s) / 0.4)
         blend = blend * blend * (3.0 - 2.0 * blend)
         height = self._com_height_start + (plan.com_height_m - self._com_height_start) * blend
         z_ref = stance_z + height
@@ -441,7 +446,7 @@ class WalkingController:
         steps = self._plan.footsteps
         k = min(self._step_index, len(steps) - 1)
         if self._phase in (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT):
-            blend = float(np.clip((t - self._step_start_s) / self._step_duration(), 0.0, 1.0))
+            blend = _unit_clamp((t - self._step_start_s) / self._step_duration())
             return steps[k - 1].heading_rad + blend * (steps[k].heading_rad - steps[k - 1].heading_rad)
         return steps[min(k, len(steps) - 1) - 1].heading_rad if self._phase == diag.PHASE_DOUBLE_SUPPORT else steps[-1].heading_rad
 
