@@ -165,7 +165,7 @@ class PyBulletBackend(SimBackend):
         torques = []
         for name in self._joint_names:
             limit = self._effort_limit[name]
-            torques.append(float(np.clip(torques_by_joint_name_nm.get(name, 0.0), -limit, limit)))
+            torques.append(min(max(float(torques_by_joint_name_nm.get(name, 0.0)), -limit), limit))
         self._client.setJointMotorControlArray(self._robot, self._joint_ids, pybullet.TORQUE_CONTROL, forces=torques)
         self._client.stepSimulation()
         self._tick += 1
