@@ -71,6 +71,20 @@ class TurnBound:
                     q2, {t for t in table[q2] if t != q2 and not dfa.is_sink(t)})
                 pairs.append((covering(q, {q2}), later))
             self.next_boxes.append(None if any(first is None for first, _ in pairs) else pairs)
+        # Arcs of B2 - B1 seen from the origin do not depend on the node: computed once.
+        self.next_arcs = []
+        for pairs in self.next_boxes:
+            if pairs is None:
+                self.next_arcs.append(None)
+                continue
+            arcs = []
+            for first, later in pairs:
+                per_b1 = None
+                if later:
+                    per_b1 = {b1: [_arc(0.0, 0.0, (b2[0] - b1[2], b2[1] - b1[3], b2[2] - b1[0], b2[3] - b1[1]))
+                                   for b2 in later] for b1 in first}
+                arcs.append((first, per_b1))
+            self.next_arcs.append(arcs)
 
     def chain_value(self, q: int, x: float, y: float, heading_rad: float) -> float:
         """Two events: R_00 delta_min times min over q -> q2 of the turn into the boxes B1 of
@@ -82,25 +96,29 @@ class TurnBound:
         least angle(psi, t1 - p) + angle(t1 - p, t2 - t1); each term is bounded below
         separately over t1 in B1, t2 in B2, which keeps the sum a lower bound.
         """
-        pairs = self.next_boxes[q]
+        pairs = self.next_arcs[q]
         if pairs is None:
             return self.value(q, x, y, heading_rad)
         best = math.inf
-        for first, later in pairs:
+        remainder, two_pi = math.remainder, 2.0 * math.pi
+        for first, later_arcs in pairs:
             for b1 in first:
-                turn = self._box_turn(x, y, heading_rad, b1)
+                arc1 = _arc(x, y, b1)
+                if arc1 is None:  # already inside B1: both terms may be 0
+                    return 0.0
+                # The directions into the convex box B1 form the arc (mid +- half): turn to its edge.
+                turn = max(0.0, abs(remainder(heading_rad - arc1[0], two_pi)) - arc1[1])
                 if turn >= best:
                     continue
                 gap = 0.0
-                if later:
-                    arc1 = _arc(x, y, b1)
+                if later_arcs:
                     gap = math.pi
-                    for b2 in later:
-                        m = (b2[0] - b1[2], b2[1] - b1[3], b2[2] - b1[0], b2[3] - b1[1])
-                        gap = min(gap, _arc_gap(arc1, _arc(0.0, 0.0, m)))
+                    for arcs in later_arcs[b1]:
+                        gap = min(gap, _arc_gap(arc1, arcs))
                         if gap == 0.0:
                             break
-                best = min(best, turn + gap)
+                if turn + gap < best:
+                    best = turn + gap
         return self.cost_per_rad * best
 
     def _box_turn(self, x, y, heading_rad, box) -> float:
