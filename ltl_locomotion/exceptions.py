@@ -38,3 +38,27 @@ class BagContentError(LtlLocomotionError):
             f"bag {bag_path} has no {missing}; fix: record the whole graph with "
             "`ltl_launch --record PATH.mcap` (it records every topic)"
         )
+
+
+class ParameterConfigError(LtlLocomotionError):
+    """A node parameter (from a ROS parameter file or ``-p``) has the wrong type or value.
+
+    Attributes:
+        node_name: the node that declares it.
+        name: the parameter name.
+        expected: the type or rule it must satisfy.
+        value: the value it was given.
+        params_files: the ``--params-file`` paths the node was started with.
+    """
+
+    def __init__(self, node_name: str, name: str, expected: str, value, params_files: list, fix: str):
+        self.node_name = node_name
+        self.name = name
+        self.expected = expected
+        self.value = value
+        self.params_files = list(params_files)
+        # rclpy does not say which of the files or -p overrides set a value: name them all.
+        source = ", ".join(self.params_files) + " (or a -p override)" if self.params_files else "the command line (-p)"
+        super().__init__(
+            f"{source}: key '{node_name}.ros__parameters.{name}': expected {expected}, got {value!r}; fix: {fix}"
+        )

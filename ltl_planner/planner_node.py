@@ -36,26 +36,50 @@ TIMEOUT_CHECK_PERIOD_S = 0.1
 STOP_POLL_PERIOD_S = 0.1
 
 
+def _scenario_exists(scenario: str) -> bool:
+    from pathlib import Path
+
+    from ltl_locomotion.config_paths import config_directory
+
+    return Path(scenario).is_file() or (config_directory() / "keyframe_rules" / f"{scenario}.yaml").is_file()
+
+
 class PlannerNode(Node):
     """Declares parameters, publishers and the /task subscription; hands tasks to a PlanningWorker."""
 
     def __init__(self):
         super().__init__("planner_node")
-        self.declare_parameter("environment", "env1")
-        self.declare_parameter("scenario", "scn1")
-        self.declare_parameter("heuristic", "levelset")
-        self.declare_parameter("timeout_s", 60.0)
-        self.declare_parameter("max_task_chars", 65536)
-        self.declare_parameter("worker_memory_limit_mb", 2048)
-        self.declare_parameter("com_path_stride", 10)
-        self._timeout_s = float(self.get_parameter("timeout_s").value)
-        self._max_task_chars = int(self.get_parameter("max_task_chars").value)
-        self._com_path_stride = int(self.get_parameter("com_path_stride").value)
+        from ltl_locomotion.parameters_node import declare
+        from ltl_planner.planner import HEURISTICS
+
+        environment_name = declare(self, "environment", "env1", "a name in config/environments or a YAML path")
+        scenario = declare(self, "scenario", "scn1", "scn1, scn2 or a keyframe rule file path",
+                           rule=_scenario_exists, rule_text="naming a file in config/keyframe_rules or a path")
+        heuristic = declare(self, "heuristic", "levelset", f"one of {', '.join(HEURISTICS)}",
+                            rule=lambda value: value in HEURISTICS, rule_text=f"in {list(HEURISTICS)}")
+        self._timeout_s = declare(self, "timeout_s", 60.0, "a wall-clock bound in seconds such as 60.0",
+                                  rule=lambda value: value > 0.0, rule_text="> 0")
+        self._max_task_chars = declare(self, "max_task_chars", 65536, "a positive number of characters",
+                                       rule=lambda value: value > 0, rule_text="> 0")
+        memory_limit_mb = declare(self, "worker_memory_limit_mb", 2048, "MiB of address space, 0 for no cap",
+                                  rule=lambda value: value >= 0, rule_text=">= 0")
+        self._com_path_stride = declare(self, "com_path_stride", 10, "every n-th CoM sample, n >= 1",
+                                        rule=lambda value: value >= 1, rule_text=">= 1")
 
         from ltl_locomotion.config_paths import resolve_environment
         from ltl_planner.environment_markers import environment_markers, load_environment
 
-        environment_path = resolve_environment(str(self.get_parameter("environment").value))
+        from ltl_locomotion.exceptions import ConfigPathError, ParameterConfigError
+        from ltl_locomotion.parameters_node import params_files
+
+        try:
+            environment_path = resolve_environment(environment_name)
+        except ConfigPathError as error:
+            raise ParameterConfigError(
+                self.get_name(), "environment", "a name in config/environments or an existing YAML path",
+                environment_name, params_files(), f"tried {', '.join(str(path) for path in error.searched)}; "
+                "pass an existing path or a name such as env1",
+            ) from error
         # Loaded here too, not only in the worker: a half-valid world stops the node at start.
         self._environment = load_environment(environment_path)
 
@@ -74,9 +98,9 @@ class PlannerNode(Node):
         self._worker = PlanningWorker(
             WorkerConfig(
                 environment_path=str(environment_path),
-                scenario=str(self.get_parameter("scenario").value),
-                heuristic=str(self.get_parameter("heuristic").value),
-                memory_limit_mb=int(self.get_parameter("worker_memory_limit_mb").value),
+                scenario=scenario,
+                heuristic=heuristic,
+                memory_limit_mb=memory_limit_mb,
             ),
             self._on_outcome,
         )

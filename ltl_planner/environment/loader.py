@@ -55,10 +55,58 @@ def load_environment(path: Path) -> Environment:
     env = Environment(name=name, bounds=bounds, propositions=tuple(sorted(set(props))), regions=regions,
                       obstacles=obstacles, terrain=terrain, start=start, keyframe_values=keyframe_values,
                       robot=robot, description=str(data.get("description", "")), source_path=str(path))
+    _check_stairs_reachable(r, env)
+    _check_regions_inside_world(r, env)
     if bool(env.in_collision(*start.position_xy)):
         r.fail("start.position", "a point inside the world and clear of obstacles by robot.clearance_m",
                list(start.position_xy), "move the start or the obstacle")
     return env
+
+
+# How far beyond a stair's first or last tread the terrain it connects to is read [m].
+_STAIR_LANDING_PROBE_M = 0.05
+
+
+def _check_stairs_reachable(r: YamlReader, env: Environment) -> None:
+    # A stair the robot cannot climb, or whose ends meet no walkable surface, is a half-valid world:
+    # the planner would search it in vain. Each |rise| and both landings within max_step_rise_m (eq. 1).
+    max_rise_m = env.robot.max_step_rise_m
+    for i, stairs in enumerate(env.terrain.stairs):
+        key = f"terrain.stairs[{i}]"
+        if abs(stairs.rise_m) > max_rise_m:
+            r.fail(f"{key}.rise", f"|rise| <= robot.max_step_rise_m = {max_rise_m} m (a step the robot can climb)",
+                   stairs.rise_m, "lower the rise and add treads, or raise robot.max_step_rise_m")
+        (dx, dy), _ = DIRECTIONS[stairs.direction]
+        x0, y0 = stairs.start_xy
+        length_m = stairs.count * stairs.run_m
+        landings = (
+            ("start", "bottom", x0 - _STAIR_LANDING_PROBE_M * dx, y0 - _STAIR_LANDING_PROBE_M * dy,
+             stairs.base_height_m),
+            ("count", "top", x0 + (length_m + _STAIR_LANDING_PROBE_M) * dx,
+             y0 + (length_m + _STAIR_LANDING_PROBE_M) * dy, stairs.treads()[-1][1]),
+        )
+        for field, end, x, y, tread_height_m in landings:
+            if not bool(env.bounds.contains(x, y)):
+                r.fail(f"{key}.{field}", f"the {end} of the stairs inside the world {list(env.bounds.min_xy)}.."
+                       f"{list(env.bounds.max_xy)}", [round(x, 3), round(y, 3)],
+                       "move the stairs or change start/count/run so both ends meet walkable terrain")
+            landing_height_m = env.terrain.height_scalar(x, y)
+            if abs(landing_height_m - tread_height_m) > max_rise_m:
+                r.fail(f"{key}.{field}", f"the {end} tread (height {tread_height_m:.3f} m) to meet terrain within "
+                       f"robot.max_step_rise_m = {max_rise_m} m of it", f"terrain at {landing_height_m:.3f} m at "
+                       f"[{x:.2f}, {y:.2f}]", "end the stairs at a level of the top tread's height, or change "
+                       "count, rise or base_height")
+
+
+def _check_regions_inside_world(r: YamlReader, env: Environment) -> None:
+    # A region wholly outside the world can never be visited: its proposition could only be infeasible.
+    world = env.bounds
+    for i, region in enumerate(env.regions):
+        box = region.shape.bounding_box
+        if (box.max_xy[0] <= world.min_xy[0] or box.min_xy[0] >= world.max_xy[0]
+                or box.max_xy[1] <= world.min_xy[1] or box.min_xy[1] >= world.max_xy[1]):
+            r.fail(f"regions[{i}]", f"a region overlapping the world {list(world.min_xy)}..{list(world.max_xy)}",
+                   [list(box.min_xy), list(box.max_xy)], "move the region into the world or enlarge 'world'")
 
 
 def _box(r: YamlReader, entry: dict, key: str) -> AxisBox:
