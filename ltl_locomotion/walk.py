@@ -1,9 +1,10 @@
 """``ltl_walk SCENARIO [--json] [--gui]``: closed-loop walking scenarios in PyBullet, no ROS.
 
 Scenarios: flat10 (paper Fig. 9), stairs4 (Fig. 10), turns30 (30 steps, ±0.3 rad heading
-changes and a level change), env1 (the planner's env1 plan for φ1). With --json the last output
-line is a JSON object with steps_completed, fell, com_rms_m, foot_error_m, qp_p50_ms, qp_p99_ms,
-tick_p50_ms, tick_p99_ms, sim_time_s, wall_time_s.
+changes and a level change), env1 (the planner's env1 plan for φ1, ltl_locomotion.walk_env1).
+With --json the last output line is a JSON object with steps_completed (planned steps),
+balance_steps (steps in place after the plan), fell, fall_detail, com_rms_m, foot_error_m,
+qp_p50_ms, qp_p99_ms, tick_p50_ms, tick_p99_ms, safe_command_ticks, sim_time_s, wall_time_s.
 """
 
 import argparse
