@@ -256,6 +256,7 @@ class _Watcher:
 RECORDED_BEFORE_START = (
     "/task", "/clock", "/joint_states", "/sim/odom", "/sim/com", "/controller/effort", "/controller/diagnostics",
     "/sim/diagnostics", "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/task/progress",
+    "/planner/environment",
 )
 
 

@@ -1,5 +1,8 @@
 """``ltl_report BAG [--out DIR] [--env ENV]``: offline analysis of a recorded run, no ROS graph needed.
 
+The environment comes from the bag's /planner/environment (latched by planner_node) unless --env
+overrides it.
+
 Prints one JSON summary (task, plan status, steps walked, fell, task satisfied on the recorded
 CoM trace, tracking errors, QP timing percentiles, real-time factor) and writes PNG plots into
 DIR (default: next to the bag, ``<bag stem>_report/``): top view of the planned vs the actual CoM
@@ -23,7 +26,7 @@ from ltl_locomotion.exceptions import BagContentError, LtlLocomotionError
 
 REPORT_TOPICS = (
     "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/sim/com", "/sim/diagnostics",
-    "/controller/diagnostics", "/task/progress", "/clock",
+    "/controller/diagnostics", "/task/progress", "/clock", "/planner/environment",
 )
 
 
@@ -45,6 +48,8 @@ class RunRecord:
     progress: list = field(default_factory=list)
     clock_sim_s: list = field(default_factory=list)
     clock_log_s: list = field(default_factory=list)
+    # {"name", "path"} the planner published on /planner/environment, if recorded.
+    environment: dict | None = None
 
 
 def read_run(bag_path: str) -> RunRecord:
@@ -71,7 +76,36 @@ def read_run(bag_path: str) -> RunRecord:
             record.sim_diagnostics.append(message)
         elif topic == "/task/progress":
             record.progress.append(message)
+        elif topic == "/planner/environment":
+            record.environment = _environment_description(message.data)
     return record
+
+
+def _environment_description(text: str) -> dict | None:
+    # Written by ltl_planner.messages.environment_description; anything else is ignored (the user
+    # can still give --env).
+    try:
+        description = json.loads(text)
+    except json.JSONDecodeError:
+        return None
+    if not isinstance(description, dict) or not isinstance(description.get("name"), str):
+        return None
+    return description
+
+
+def recorded_environment_path(record: RunRecord):
+    """The environment file of the run from /planner/environment: its recorded path if it still
+    exists, else its name looked up in config/environments.
+
+    Raises:
+        ConfigPathError: neither exists here.
+    """
+    from ltl_locomotion.config_paths import resolve_environment
+
+    path = record.environment.get("path")
+    if isinstance(path, str) and Path(path).is_file():
+        return Path(path)
+    return resolve_environment(record.environment["name"])
 
 
 def _percentiles_ms(values_s: list) -> dict:
@@ -167,8 +201,8 @@ def parse_arguments(argv) -> argparse.Namespace:
     parser.add_argument("bag", help="MCAP bag written by ltl_launch --record")
     parser.add_argument("--out", default=None, help="folder for the PNG plots (default: <bag stem>_report/)")
     parser.add_argument("--env", default=None,
-                        help="environment of the run, for the offline task check (default: the environment named "
-                             "in the plan's /viz/environment is not recorded, so give it; without it the check is skipped)")
+                        help="environment of the run, for the offline task check (default: the one the planner "
+                             "published on /planner/environment in the bag; with neither, the check is skipped)")
     return parser.parse_args(argv)
 
 
@@ -176,20 +210,28 @@ def main(argv=None) -> int:
     """Print the JSON summary and write the plots; 0 on success, 2 on an unreadable bag."""
     options = parse_arguments(argv)
     from ltl_locomotion.bag.exceptions import BagError
+    from ltl_planner.exceptions import LtlPlannerError
 
     try:
         record = read_run(options.bag)
         environment = None
         offline = None
         states = []
-        if options.env and record.footsteps is not None:
+        environment_source = None
+        if record.footsteps is not None and (options.env or record.environment is not None):
             from ltl_locomotion.config_paths import resolve_environment
             from ltl_planner.environment.environment import Environment
 
-            environment = Environment.from_yaml(resolve_environment(options.env))
+            if options.env:
+                environment_path, environment_source = resolve_environment(options.env), "--env"
+            else:
+                environment_path, environment_source = recorded_environment_path(record), "/planner/environment"
+            environment = Environment.from_yaml(environment_path)
             offline, states = offline_verdict(record, environment)
         summary = summarise(record, options.bag, environment, offline)
-    except (BagError, LtlLocomotionError) as error:
+        summary["environment"] = environment.name if environment is not None else None
+        summary["environment_source"] = environment_source
+    except (BagError, LtlLocomotionError, LtlPlannerError) as error:
         print(f"ltl_report: {error}", file=sys.stderr)
         return 2
     out_dir = Path(options.out) if options.out else Path(options.bag).with_name(Path(options.bag).stem + "_report")

@@ -203,3 +203,10 @@ def box_marker(
             )
         )
     return markers
+
+
+def environment_description(name: str, path: str) -> str:
+    """The /planner/environment text: JSON ``{"name": NAME, "path": PATH}`` of the loaded environment."""
+    import json
+
+    return json.dumps({"name": name, "path": path})

@@ -2,7 +2,8 @@
 
 Subscribes /task (std_msgs/String, default QoS: reliable, volatile, depth 10).
 Publishes (reliable + transient local, so late joiners get the latest): /planner/status,
-/plan/footsteps, /plan/com_trajectory, /plan/com_path, /viz/environment, /viz/plan.
+/plan/footsteps, /plan/com_trajectory, /plan/com_path, /viz/environment, /viz/plan, and
+/planner/environment (std_msgs/String, JSON {"name", "path"} of the loaded environment).
 
 Planning runs in a worker process (ltl_planner.planning_worker): the /task callback does bounded
 work only (a length check, a pipe write, a kill of the preempted worker), so the executor stays
@@ -91,6 +92,11 @@ class PlannerNode(Node):
         self._plan_markers_publisher = self.create_publisher(MarkerArray, "/viz/plan", LATCHED_QOS)
         self._environment_markers_publisher.publish(
             environment_markers(self._environment, self.get_clock().now().to_msg())
+        )
+        # Latched, so a bag of the run names its world and `ltl_report` needs no --env.
+        self._environment_publisher = self.create_publisher(String, "/planner/environment", LATCHED_QOS)
+        self._environment_publisher.publish(
+            String(data=messages.environment_description(self._environment.name, str(environment_path)))
         )
 
         self._next_job_id = 1

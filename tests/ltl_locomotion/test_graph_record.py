@@ -33,6 +33,7 @@ GRAPH_TOPICS = {
     "/viz/environment": "visualization_msgs/msg/MarkerArray",
     "/viz/plan": "visualization_msgs/msg/MarkerArray",
     "/task/progress": "ltl_locomotion_msgs/msg/TaskProgress",
+    "/planner/environment": "std_msgs/msg/String",
 }
 
 
@@ -131,6 +132,29 @@ def test_ltl_report_summarises_the_bag_without_a_graph(recorded_run, tmp_path):
         path = tmp_path / name
         assert path.is_file() and path.stat().st_size > 5000, name
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_ltl_report_takes_the_environment_from_the_bag_when_no_env_is_given(recorded_run, tmp_path):
+    _code, _text, bag = recorded_run
+    environments = [message.ros_msg.data for message in _messages(bag) if message.channel.topic == "/planner/environment"]
+    assert len(environments) == 1
+    assert json.loads(environments[0]) == {
+        "name": TEST_WORLD, "path": str(REPOSITORY / "config/environments" / f"{TEST_WORLD}.yaml")}
+
+    def report(*extra):
+        completed = subprocess.run(
+            [sys.executable, "-m", "ltl_locomotion.report", str(bag), "--out", str(tmp_path), *extra],
+            cwd=REPOSITORY, env=ros_environment(private_domain_id(22)), capture_output=True, text=True, timeout=120,
+        )
+        assert completed.returncode == 0, completed.stderr
+        return json.loads(completed.stdout)
+
+    from_bag = report()
+    given = report("--env", TEST_WORLD)
+    assert from_bag["environment"] == TEST_WORLD and from_bag["environment_source"] == "/planner/environment"
+    assert given["environment_source"] == "--env"
+    assert from_bag["task_verdict_on_recorded_com"] is not None
+    assert from_bag["task_verdict_on_recorded_com"] == given["task_verdict_on_recorded_com"]
 
 
 def test_ltl_report_names_a_bag_without_a_run(tmp_path):
