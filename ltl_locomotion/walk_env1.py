@@ -17,7 +17,10 @@ from qp_controller.plan import FEET, Footstep, WalkingPlan
 from sim_bridge.terrain import terrain_from_environment
 
 FOOT_RADIUS_M = 0.01
-STEP_WIDTH_M = 0.2
+# The planner keeps its CoM-line contacts 0.1 m from obstacles and 0.05 m from level edges, so a
+# foot half the step width to the side of them can touch the pillar or a stair's side: the feet go
+# 0.07 m to the side (measured env1: 0.10 m -> 11 steps, 0.07 m -> 14, 0.06 m -> 12).
+STEP_WIDTH_M = 0.14
 INITIAL_DOUBLE_SUPPORT_S = 0.5
 MIN_FIRST_STANCE_S = 0.45
 
