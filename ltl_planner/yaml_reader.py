@@ -6,6 +6,11 @@ import yaml
 
 from ltl_planner.exceptions import ConfigError
 
+# libyaml's safe loader when PyYAML was built with it (same documents, ~10x faster to parse: the
+# rule and environment files are read on every plan() call, including the millisecond
+# infeasibility answers); the pure-Python one otherwise.
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 def load_yaml_mapping(path, error_type=ConfigError) -> dict:
     """Read ``path`` as a YAML mapping; raise ``error_type`` naming the file when it is not one."""
@@ -16,7 +21,7 @@ def load_yaml_mapping(path, error_type=ConfigError) -> dict:
         raise error_type(path, "<file>", "a readable YAML file", str(error),
                          "check the path; the shipped files live under config/") from error
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as error:
         raise error_type(path, "<file>", "valid YAML", str(error).splitlines()[0],
                          "fix the YAML syntax at the reported line") from error
