@@ -32,6 +32,7 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durabi
 # Status keeps a history of 100: a burst of tasks (each answered twice) must not overwrite statuses a
 # reliable reader has not acknowledged yet, and a late `ltl_send_task` still sees its task's states.
 STATUS_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+TASK_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 TIMEOUT_CHECK_PERIOD_S = 0.1
 # How often the executor loop looks at the stop flag set by SIGINT/SIGTERM [s].
 STOP_POLL_PERIOD_S = 0.1
@@ -110,7 +111,9 @@ class PlannerNode(Node):
             ),
             self._on_outcome,
         )
-        self.create_subscription(String, "/task", self._on_task, 10)
+        # Reliable, volatile like the default QoS of `ros2 topic pub` (compatible with it); a history of
+        # 100 rides out a burst while the executor catches up instead of silently keeping the last 10.
+        self.create_subscription(String, "/task", self._on_task, TASK_QOS)
         self.create_timer(TIMEOUT_CHECK_PERIOD_S, self._worker.check_timeout)
         self.get_logger().info(f"planning in {environment_path}; waiting for tasks on /task")
 

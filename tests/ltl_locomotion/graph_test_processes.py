@@ -109,7 +109,7 @@ def send_task(formula: str, domain_id: int, timeout_s: float = 30.0) -> subproce
 class TaskClient:
     """In-process rclpy participant on ``domain_id``: publishes /task, records /planner/status."""
 
-    def __init__(self, domain_id: int):
+    def __init__(self, domain_id: int, status_depth: int = 100):
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
@@ -124,7 +124,7 @@ class TaskClient:
         self.node = rclpy.create_node("graph_test_client", context=self.context)
         self.statuses = []
         self._lock = threading.Lock()
-        status_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+        status_qos = QoSProfile(depth=status_depth, reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.status_subscription = self.node.create_subscription(
             PlannerStatus, "/planner/status", self._on_status, status_qos

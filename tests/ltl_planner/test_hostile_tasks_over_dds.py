@@ -77,7 +77,8 @@ def planner_process():
     try:
         pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: planner_node", timeout_s=10).group(1))
         process.wait_for_line(PLANNER_READY, timeout_s=30)
-        client = TaskClient(domain_id)
+        # A reader history for the whole burst: this process publishes and reads under one GIL.
+        client = TaskClient(domain_id, status_depth=4000)
         client.wait_for_planner(timeout_s=10)
         yield process, client, pid
     finally:
@@ -162,3 +163,63 @@ def test_a_thousand_hostile_tasks_each_get_one_named_answer_and_the_node_stays_u
           f"max {worst_latency_s * 1e3:.1f} ms; RSS {rss_before_mb:.1f} -> peak {rss_peak_mb:.1f} -> {rss_after_mb:.1f} MiB")
     assert worst_latency_s < EXECUTOR_BOUND_S
     assert max(rss_peak_mb, rss_after_mb) - rss_before_mb < RSS_GROWTH_BOUND_MB
+
+
+# Open-loop burst: the 1,000 tasks at this rate, each preempting the one before [tasks/s].
+BURST_RATE_HZ = 100.0
+# Send to first status of a task during the burst, worst case [s] (the executor also publishes the
+# preempted answers and reads the workers' pipes meanwhile).
+BURST_EXECUTOR_BOUND_S = 0.5
+
+
+def test_the_thousand_sent_as_a_burst_each_get_exactly_one_final_status(planner_process):
+    process, client, pid = planner_process
+    tasks = hostile_tasks(seed=8)
+    rss_before_mb = _rss_mb(pid)
+    period_s = 1.0 / BURST_RATE_HZ
+    started = time.monotonic()
+    sent_at = []
+    for i, task in enumerate(tasks):
+        # Paced against the start, so a slow publish does not lower the rate.
+        time.sleep(max(0.0, started + i * period_s - time.monotonic()))
+        sent_at.append(client.send(task.text))
+    sent_s = time.monotonic() - started
+    shown = [text if len(text) <= MAX_TASK_CHARS else text[:40] + "..."
+             for text in (task.text.split("\x00", 1)[0] for task in tasks)]
+    deadline = time.monotonic() + 30.0
+    while time.monotonic() < deadline:
+        finals = collections.Counter(m.task for _, m in list(client.statuses) if m.state in FINAL)
+        if sum(finals.values()) >= len(tasks):
+            break
+        time.sleep(0.1)
+    time.sleep(1.0)  # a duplicate would arrive by now
+    received = list(client.statuses)
+    statuses = [message for _, message in received]
+    # The probe: send to first status (`planning`, or `rejected` at the node) of each task whose
+    # shown text is unique, while the burst runs.
+    first_status_s = {}
+    for at, message in received:
+        first_status_s.setdefault(message.task, at)
+    unique = [i for i, text in enumerate(shown) if shown.count(text) == 1]
+    burst_latencies_s = sorted(first_status_s[shown[i]] - sent_at[i] for i in unique if shown[i] in first_status_s)
+    rss_after_mb = _rss_mb(pid)
+    assert process.process.poll() is None, process.text()[-3000:]
+    assert "Traceback" not in process.text()
+    finals = [message for message in statuses if message.state in FINAL]
+    states = collections.Counter(message.state for message in finals)
+    print(f"\nburst of {len(tasks)} sent in {sent_s:.1f} s; {len(statuses)} statuses, finals {dict(states)}; "
+          f"RSS {rss_before_mb:.1f} -> {rss_after_mb:.1f} MiB; first-status latency p50 "
+          f"{burst_latencies_s[len(burst_latencies_s) // 2] * 1e3:.1f} ms, max {burst_latencies_s[-1] * 1e3:.1f} ms "
+          f"over {len(burst_latencies_s)} tasks")
+    # Exactly one final per task, counted per text (over-long texts share their shown prefix).
+    import re
+
+    job_ids = [int(n) for n in re.findall(r"task (\d+) (?:planning|rejected)", process.text())]
+    print(f"planner saw {len(set(job_ids))} tasks (last job id {max(job_ids, default=0)})")
+    expected = collections.Counter(shown)
+    got = collections.Counter(message.task for message in finals)
+    assert got == expected, {text[:40]: (expected[text], got[text]) for text in expected if expected[text] != got[text]}
+    assert set(states) <= {"rejected", "preempted", "infeasible", "succeeded"}, states
+    assert sent_s < 2.0 * len(tasks) / BURST_RATE_HZ
+    assert burst_latencies_s[-1] < BURST_EXECUTOR_BOUND_S
+    assert rss_after_mb - rss_before_mb < RSS_GROWTH_BOUND_MB
