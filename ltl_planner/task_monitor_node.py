@@ -32,8 +32,12 @@ class TaskMonitorNode(Node):
 
     def __init__(self):
         super().__init__("task_monitor")
-        self.declare_parameter("environment", "env1")
-        self.declare_parameter("sample_stride", 10)
+        from ltl_locomotion.parameters_node import declare
+
+        # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
+        declare(self, "environment", "env1", "a name in config/environments or a YAML path")
+        declare(self, "sample_stride", 10, "every n-th CoM sample, n >= 1", rule=lambda value: value >= 1,
+                rule_text=">= 1")
         from ltl_locomotion.config_paths import resolve_environment
         from ltl_planner.environment_markers import load_environment
 

@@ -92,8 +92,12 @@ class ControllerNode(Node):
     def __init__(self, controller_factory):
         """``controller_factory() -> WalkingController``."""
         super().__init__("controller_node")
-        self.declare_parameter("diagnostics_stride", 1)
-        self.declare_parameter("environment", "env1")
+        from ltl_locomotion.parameters_node import declare
+
+        # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
+        declare(self, "diagnostics_stride", 1, "every n-th tick, n >= 1", rule=lambda value: value >= 1,
+                rule_text=">= 1")
+        declare(self, "environment", "env1", "a name in config/environments or a YAML path")
         self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
         self._controller = controller_factory()
         from ltl_locomotion.config_paths import resolve_environment

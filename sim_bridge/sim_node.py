@@ -75,13 +75,21 @@ class SimNode(Node):
     def __init__(self, backend_factory):
         """``backend_factory(environment_name_or_path, gui) -> SimBackend``."""
         super().__init__("sim_node")
-        self.declare_parameter("environment", "env1")
-        self.declare_parameter("gui", False)
-        self.declare_parameter("command_timeout_s", 0.05)
-        self.declare_parameter("startup_timeout_s", 120.0)
-        self.declare_parameter("max_consecutive_missed_commands", 200)
-        self.declare_parameter("diagnostics_period_ticks", 100)
-        self.declare_parameter("max_ticks", 0)
+        from ltl_locomotion.parameters_node import declare
+
+        # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
+        declare(self, "environment", "env1", "a name in config/environments or a YAML path")
+        declare(self, "gui", False, "true or false")
+        declare(self, "command_timeout_s", 0.05, "a wall-clock wait per tick in seconds such as 0.05",
+                rule=lambda value: value > 0.0, rule_text="> 0")
+        declare(self, "startup_timeout_s", 120.0, "seconds to wait for the first plan such as 120.0",
+                rule=lambda value: value > 0.0, rule_text="> 0")
+        declare(self, "max_consecutive_missed_commands", 200, "a number of ticks >= 1 such as 200",
+                rule=lambda value: value >= 1, rule_text=">= 1")
+        declare(self, "diagnostics_period_ticks", 100, "a number of ticks >= 1 such as 100",
+                rule=lambda value: value >= 1, rule_text=">= 1")
+        declare(self, "max_ticks", 0, "a number of ticks, 0 for no limit", rule=lambda value: value >= 0,
+                rule_text=">= 0")
         parameter = lambda name: self.get_parameter(name).value  # noqa: E731
         self._startup_timeout_s = float(parameter("startup_timeout_s"))
         self._diagnostics_period = max(1, int(parameter("diagnostics_period_ticks")))
