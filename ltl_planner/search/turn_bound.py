@@ -173,15 +173,35 @@ def _ray_hits_box(x, y, c, s, x0, y0, x1, y1) -> bool:
 
 
 def _arc(x, y, box):
-    """(centre direction, half width) of the directions from (x, y) into ``box``; None when inside."""
+    """(centre direction, half width) of the directions from (x, y) into ``box``; None when inside.
+
+    From outside a box the two silhouette corners are fixed by which of the 8 outer zones the
+    point is in, so the arc takes two atan2 calls.
+    """
     x0, y0, x1, y1 = box
-    if x0 <= x <= x1 and y0 <= y <= y1:
+    if x < x0:
+        if y < y0:
+            a, b = (x1, y0), (x0, y1)
+        elif y > y1:
+            a, b = (x0, y0), (x1, y1)
+        else:
+            a, b = (x0, y0), (x0, y1)
+    elif x > x1:
+        if y < y0:
+            a, b = (x1, y1), (x0, y0)
+        elif y > y1:
+            a, b = (x0, y1), (x1, y0)
+        else:
+            a, b = (x1, y1), (x1, y0)
+    elif y < y0:
+        a, b = (x1, y0), (x0, y0)
+    elif y > y1:
+        a, b = (x0, y1), (x1, y1)
+    else:
         return None
-    mid = math.atan2((y0 + y1) / 2 - y, (x0 + x1) / 2 - x)
-    rel = [math.remainder(math.atan2(cy - y, cx - x) - mid, 2 * math.pi)
-           for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1))]
-    lo, hi = min(rel), max(rel)
-    return (mid + (lo + hi) / 2, (hi - lo) / 2)
+    angle_a = math.atan2(a[1] - y, a[0] - x)
+    span = math.remainder(math.atan2(b[1] - y, b[0] - x) - angle_a, 2.0 * math.pi)
+    return (angle_a + span / 2.0, abs(span) / 2.0)
 
 
 def _arc_gap(a, b) -> float:
