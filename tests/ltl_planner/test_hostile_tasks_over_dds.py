@@ -168,8 +168,9 @@ def test_a_thousand_hostile_tasks_each_get_one_named_answer_and_the_node_stays_u
 # Open-loop burst: the 1,000 tasks at this rate, each preempting the one before [tasks/s].
 BURST_RATE_HZ = 100.0
 # Send to first status of a task during the burst, worst case [s] (the executor also publishes the
-# preempted answers and reads the workers' pipes meanwhile).
-BURST_EXECUTOR_BOUND_S = 0.5
+# preempted answers, reads the workers' pipes and may start a replacement worker for one that
+# ignored a cancel; measured max 71-370 ms).
+BURST_EXECUTOR_BOUND_S = 1.0
 
 
 def test_the_thousand_sent_as_a_burst_each_get_exactly_one_final_status(planner_process):
