@@ -36,6 +36,8 @@ class Scenario:
     name: str
     terrain: TerrainDescription
     plan: WalkingPlan
+    # Controller settings this scenario needs (None: ControllerConfig() defaults).
+    config: ControllerConfig | None = None
 
 
 @dataclass(frozen=True)
@@ -122,7 +124,9 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
                  config: ControllerConfig | None = None) -> WalkResult:
     """Run ``scenario`` closed loop until the plan ends (+ ``extra_time_s``) or a fall."""
     robot = load_robot_model()
-    controller = WalkingController(robot, config if config is not None else ControllerConfig())
+    if config is None:
+        config = scenario.config if scenario.config is not None else ControllerConfig()
+    controller = WalkingController(robot, config)
     backend = PyBulletBackend(scenario.terrain, gui=gui)
     plan = scenario.plan
     wall_start = time.perf_counter()

@@ -8,6 +8,8 @@ at ζ_k. The robot's feet sit under its hips: each goes half the step width to i
 ``initial_double_support_s`` before the plan's t = 0 (the planner starts moving at 0.5 m/s).
 """
 
+import dataclasses
+
 import numpy as np
 import yaml
 
@@ -22,6 +24,12 @@ FOOT_RADIUS_M = 0.01
 # 0.07 m to the side (measured env1: 0.10 m -> 11 steps, 0.07 m -> 14, 0.06 m -> 12).
 STEP_WIDTH_M = 0.14
 INITIAL_DOUBLE_SUPPORT_S = 0.5
+# Robot-paced env1 (robot_paced_plan_from_result): the planner's clearance is measured from its
+# CoM-line contacts, the feet sit 0.1 m beside that line and a shank is ~0.05 m thick, so the plan
+# this robot walks keeps the line 0.2 m from obstacles (env1.yaml's 0.1 m makes the right shank hit
+# the pillar). Not changed in env1.yaml: at 0.2 m φ2/scn1 becomes infeasible (measured).
+BODY_CLEARANCE_M = 0.2
+PACED_STEP_WIDTH_M = 0.2
 MIN_FIRST_STANCE_S = 0.45
 
 
@@ -81,7 +89,7 @@ def walking_plan_from_result(
 
 def env1_scenario(
     task: str = "phi1", scenario: str = "scn1", time_scale: float = 1.0, keyframe_bounds: bool = False,
-    com_height_override_m: float | None = None,
+    com_height_override_m: float | None = None, robot_paced: bool = True,
 ):
     """Plan φ1 on env1 with the planner and wrap it as an ltl_walk Scenario."""
     from ltl_locomotion.walk import Scenario  # noqa: PLC0415 (walk imports this module lazily)
@@ -89,6 +97,8 @@ def env1_scenario(
     from ltl_planner.planner import plan  # noqa: PLC0415
 
     environment = Environment.from_yaml(resolve_environment("env1"))
+    if robot_paced:
+        environment = with_body_clearance(environment)
     formula = yaml.safe_load((config_directory() / "tasks.yaml").read_text())[task]
     result = plan(environment, formula, scenario=scenario, timeout_s=120.0)
     if result.status != "succeeded":
@@ -98,4 +108,99 @@ def env1_scenario(
             f"the planner did not find an env1 plan for {task} ({result.status}: {result.reason}); "
             "fix the planner or the task before walking it"
         )
-    return Scenario("env1", terrain_from_environment(environment), walking_plan_from_result(result, environment, time_scale, keyframe_bounds, com_height_override_m))
+    if robot_paced:
+        walking_plan = robot_paced_plan_from_result(result, environment)
+    else:
+        walking_plan = walking_plan_from_result(result, environment, time_scale, keyframe_bounds, com_height_override_m)
+    return Scenario("env1", terrain_from_environment(environment), walking_plan)
+
+
+def robot_paced_plan_from_result(
+    result, environment, sub_steps: int = 2, step_duration_s: float = 0.4, level_change_step_s: float = 0.45,
+    step_width_m: float = PACED_STEP_WIDTH_M, com_height_m: float = 0.70, edge_margin_m: float = 0.06,
+) -> WalkingPlan:
+    """WalkingPlan that walks the planner's contact path p_0 .. p_K at this robot's pace.
+
+    The planner's primitive (Sec. V) makes 0.4-0.6 m steps with 0.65 s single supports and turns
+    0.3 rad per step for up to 14 steps in a row; with a point foot that amplifies a 1 cm
+    prediction error to ~12 cm a step (E = e^{ωT} ≈ 12) and the base yaw lags the heading. Here
+    every planner step on one level is split into ``sub_steps`` steps along the straight segment
+    p_{k-1} -> p_k (heading change split alike), each ``step_duration_s`` long, so the robot visits
+    every planner contact line point in order at the gait turns30 walks; a step that changes level
+    (a stair) is split the same way only where both feet of every intermediate contact stand
+    ``edge_margin_m`` inside one level, else it stays one step of ``level_change_step_s``. The CoM reference is the LIP of these
+    footsteps (qp_controller.lip_plan), not the planner's c(t).
+    """
+    height = environment.terrain.height_scalar
+    points = [np.array(p, dtype=float) for p in result.footsteps]
+    half = 0.5 * step_width_m
+    line = [(points[0][:3], float(points[0][3]), 0.0)]
+    for k in range(1, len(points)):
+        a, b = points[k - 1], points[k]
+        n = sub_steps
+        if abs(a[2] - b[2]) > 1e-6 and not _level_split_ok(a, b, half, height, edge_margin_m):
+            n = 1
+        for i in range(1, n + 1):
+            s = i / n
+            xyz = a[:3] + s * (b[:3] - a[:3])
+            heading = float(a[3] + s * (b[3] - a[3]))
+            if n > 1:
+                # A split stair step: the intermediate contact stands on whichever level is under it.
+                xyz[2] = float(height(float(xyz[0]), float(xyz[1])))
+            line.append((xyz, heading, level_change_step_s if n == 1 else step_duration_s))
+
+    def foot_xyz(xyz, heading_rad, foot):
+        side = 1.0 if foot == FEET[0] else -1.0
+        xy = xyz[:2] + side * half * np.array([-np.sin(heading_rad), np.cos(heading_rad)])
+        return np.array([xy[0], xy[1], float(height(float(xy[0]), float(xy[1]))) + FOOT_RADIUS_M])
+
+    first_foot = FEET[result.steps[0].foot]
+    other = FEET[1] if first_foot == FEET[0] else FEET[0]
+    xyz0, h0, _ = line[0]
+    footsteps = [Footstep(other, foot_xyz(xyz0, h0, other), h0, 0.0),
+                 Footstep(first_foot, foot_xyz(xyz0, h0, first_foot), h0, INITIAL_DOUBLE_SUPPORT_S)]
+    time_s = INITIAL_DOUBLE_SUPPORT_S
+    for xyz, heading, duration in line[1:]:
+        foot = FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0]
+        time_s += duration
+        footsteps.append(Footstep(foot, foot_xyz(xyz, heading, foot), heading, time_s))
+    return WalkingPlan(tuple(footsteps), _com_rising_with_steps(_com_samples(footsteps, com_height_m), footsteps),
+                       com_height_m=com_height_m, terrain_height_m=height)
+
+
+def _com_rising_with_steps(samples: np.ndarray, footsteps: list[Footstep]) -> np.ndarray:
+    """CoM height reference that moves from the stance foot's level to the next foot's level during
+    the stance (smoothstep), instead of jumping at touchdown: a 0.15 m stair rise then starts while
+    the knee is still straight rather than from a crouch after the swing foot lands."""
+    out = samples.copy()
+    times = np.array([f.touchdown_time_s for f in footsteps])
+    levels = np.array([f.position_in_world[2] for f in footsteps])
+    for k in range(1, len(footsteps) - 1):
+        rows = (out[:, 0] >= times[k]) & (out[:, 0] < times[k + 1])
+        if not np.any(rows) or abs(levels[k + 1] - levels[k]) < 1e-6:
+            continue
+        duration = times[k + 1] - times[k]
+        s = (out[rows, 0] - times[k]) / duration
+        out[rows, 3] += (levels[k + 1] - levels[k]) * (3.0 * s**2 - 2.0 * s**3)
+        out[rows, 6] = (levels[k + 1] - levels[k]) * 6.0 * s * (1.0 - s) / duration
+    return out
+
+
+def with_body_clearance(environment, clearance_m: float = BODY_CLEARANCE_M):
+    """``environment`` with the planner's obstacle clearance raised to this robot's body clearance."""
+    robot = dataclasses.replace(environment.robot, clearance_m=max(environment.robot.clearance_m, clearance_m))
+    return dataclasses.replace(environment, robot=robot)
+
+
+def _level_split_ok(a: np.ndarray, b: np.ndarray, half_width_m: float, height, edge_margin_m: float) -> bool:
+    """True when the midpoint contact of planner step a -> b has both feet on one flat patch."""
+    mid = 0.5 * (a + b)
+    heading = float(mid[3])
+    left = np.array([-np.sin(heading), np.cos(heading)])
+    for side in (1.0, -1.0):
+        foot = mid[:2] + side * half_width_m * left
+        ring = [foot + edge_margin_m * np.array([np.cos(t), np.sin(t)]) for t in np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)]
+        heights = [float(height(float(x), float(y))) for x, y in [foot, *ring]]
+        if max(heights) - min(heights) > 1e-6:
+            return False
+    return True

@@ -63,6 +63,8 @@ class ControllerConfig:
     friction_coefficient: float = 0.8
     com_height_kp: float = 100.0
     com_height_kd: float = 20.0
+    # Fraction of the next foothold's level change the CoM height reference takes during the stance.
+    com_level_anticipation: float = 0.0
     dcm_gain: float = 3.0
     swing_kp: float = 600.0
     swing_kd: float = 50.0
@@ -365,6 +367,11 @@ class WalkingController:
         blend = blend * blend * (3.0 - 2.0 * blend)
         height = self._com_height_start + (plan.com_height_m - self._com_height_start) * blend
         z_ref = stance_z + height
+        if swing_foot is not None and self._step_index < len(plan.footsteps):
+            # Rise (or sink) towards the next foothold's level during the stance, so that a stair
+            # is climbed with a nearly straight stance knee instead of from a crouch after landing.
+            rise_m = float(plan.footsteps[self._step_index].position_in_world[2] - stance_z)
+            z_ref += cfg.com_level_anticipation * rise_m * blend
         z_acc = cfg.com_height_kp * (z_ref - com[2]) - cfg.com_height_kd * com_velocity[2]
         # ---- contact point r of the LIP
         if swing_foot is not None:
