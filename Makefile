@@ -55,10 +55,14 @@ $(STAMPS)/package: setup.py package.xml $(STAMPS)/msgs
 		$(PY) -m pip install --disable-pip-version-check --no-input --no-deps --no-build-isolation -e .
 	@touch $@
 
+# The report is written whatever the run's outcome (a fall is a result worth reading); make run
+# then exits with the launcher's status: 0 only when the simulated robot satisfied the task.
 run: setup
 	@mkdir -p runs
-	$(VENV)/bin/ltl_launch --env env1 --task "$(PHI1)" --record $(RUN_BAG) --until-done \
-		&& $(VENV)/bin/ltl_report $(RUN_BAG) --out $(RUN_BAG:.mcap=)-report
+	@status=0; \
+	$(VENV)/bin/ltl_launch --env env1 --task "$(PHI1)" --record $(RUN_BAG) --until-done --timeout 90 || status=$$?; \
+	$(VENV)/bin/ltl_report $(RUN_BAG) --out $(RUN_BAG:.mcap=)-report || status=$$?; \
+	exit $$status
 
 test: setup
 	$(PY) -m pytest
