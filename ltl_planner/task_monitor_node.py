@@ -16,7 +16,6 @@ import rclpy
 from geometry_msgs.msg import PointStamped
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 
 from ltl_locomotion.take_loop_node import TakeLoop
 from ltl_locomotion_msgs.msg import ControllerDiagnostics, FootstepPlan, TaskProgress
@@ -126,26 +125,10 @@ class TaskMonitorNode(Node):
 def main(args=None) -> int:
     """Run the task monitor until SIGINT/SIGTERM."""
     from ltl_locomotion.exceptions import LtlLocomotionError
+    from ltl_locomotion.node_main import run_take_loop_node
     from ltl_planner.exceptions import LtlPlannerError
 
-    from ltl_locomotion.stop_signals import install_stop_handlers
-
-    stop_requested = install_stop_handlers()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        try:
-            node = TaskMonitorNode()
-        except (LtlPlannerError, LtlLocomotionError) as error:
-            print(f"task_monitor: cannot start: {error}", file=sys.stderr)
-            return 2
-        node.stop_requested = stop_requested
-        try:
-            node.run()
-        finally:
-            node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
-    return 0
+    return run_take_loop_node("task_monitor", TaskMonitorNode, (LtlPlannerError, LtlLocomotionError), args)
 
 
 if __name__ == "__main__":

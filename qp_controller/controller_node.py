@@ -21,7 +21,6 @@ from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
@@ -268,26 +267,16 @@ def build_walking_controller():
 def main(args=None) -> int:
     """Run the controller node until SIGINT/SIGTERM."""
     from ltl_locomotion.exceptions import LtlLocomotionError
-    from ltl_locomotion.stop_signals import install_stop_handlers
+    from ltl_locomotion.node_main import run_take_loop_node
     from ltl_planner.exceptions import LtlPlannerError
     from qp_controller.exceptions import QpControllerError
 
-    stop_requested = install_stop_handlers()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        try:
-            node = ControllerNode(build_walking_controller)
-        except (QpControllerError, LtlPlannerError, LtlLocomotionError) as error:
-            print(f"controller_node: cannot start: {error}", file=sys.stderr)
-            return 2
-        node.stop_requested = stop_requested
-        try:
-            node.run()
-        finally:
-            node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
-    return 0
+    return run_take_loop_node(
+        "controller_node",
+        lambda: ControllerNode(build_walking_controller),
+        (QpControllerError, LtlPlannerError, LtlLocomotionError),
+        args,
+    )
 
 
 if __name__ == "__main__":

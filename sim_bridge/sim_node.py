@@ -23,13 +23,11 @@ import threading
 import time
 
 import numpy as np
-import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
@@ -311,26 +309,16 @@ def build_pybullet_backend(environment: str, gui: bool):
 def main(args=None) -> int:
     """Run the simulator node until SIGINT/SIGTERM, or until the controller stops answering."""
     from ltl_locomotion.exceptions import LtlLocomotionError
+    from ltl_locomotion.node_main import run_take_loop_node
     from ltl_planner.exceptions import LtlPlannerError
     from sim_bridge.exceptions import SimBridgeError
 
-    from ltl_locomotion.stop_signals import install_stop_handlers
-
-    stop_requested = install_stop_handlers()
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        try:
-            node = SimNode(build_pybullet_backend)
-        except (LtlLocomotionError, LtlPlannerError, SimBridgeError) as error:
-            print(f"sim_node: cannot start: {error}", file=sys.stderr)
-            return 2
-        node.stop_requested = stop_requested
-        try:
-            return node.run()
-        finally:
-            node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
+    return run_take_loop_node(
+        "sim_node",
+        lambda: SimNode(build_pybullet_backend),
+        (LtlLocomotionError, LtlPlannerError, SimBridgeError),
+        args,
+    )
 
 
 if __name__ == "__main__":

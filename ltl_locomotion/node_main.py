@@ -1,0 +1,47 @@
+"""The one ``main`` of the project's take-loop nodes (sim_node, controller_node, task_monitor).
+
+Each of them runs its own WaitSet take loop instead of an executor, stops on SIGINT/SIGTERM
+through a polled flag, and refuses to start on invalid configuration with exit code 2 and one
+line naming the problem (never a traceback). Only what differs is passed in.
+"""
+
+import sys
+from typing import Callable, Optional, Sequence, Tuple, Type
+
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+
+from ltl_locomotion.stop_signals import install_stop_handlers
+
+#: Exit code of a node that refused to start on invalid configuration.
+EXIT_INVALID_CONFIGURATION = 2
+
+
+def run_take_loop_node(
+    node_name: str,
+    build_node: Callable[[], "rclpy.node.Node"],
+    startup_errors: Tuple[Type[Exception], ...],
+    args: Optional[Sequence[str]] = None,
+) -> int:
+    """Build the node, run its take loop until a stop is requested, and return the exit code.
+
+    ``build_node`` raising one of ``startup_errors`` (the project's configuration errors) is
+    reported as ``NODE: cannot start: MESSAGE`` on stderr with exit code 2. The node's ``run()``
+    may return an exit code of its own (the simulator does when the controller falls silent);
+    ``None`` means 0.
+    """
+    stop_requested = install_stop_handlers()
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        try:
+            node = build_node()
+        except startup_errors as error:
+            print(f"{node_name}: cannot start: {error}", file=sys.stderr)
+            return EXIT_INVALID_CONFIGURATION
+        node.stop_requested = stop_requested
+        try:
+            return node.run() or 0
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
