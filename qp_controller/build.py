@@ -202,7 +202,7 @@ def build_qp_from_structure(
 ) -> QpProblem:
     """build_qp with the constant part given: writes only the state-dependent blocks."""
     layout = structure.layout
-    nv, na = layout.nv, layout.na
+    nv = layout.nv
     left, right = FEET
     stance = (bool(references.foot_in_stance[left]), bool(references.foot_in_stance[right]))
     # Costs (15a): constant H plus the CoM task 2 J_com^T W J_com on the q̈ block.

@@ -14,7 +14,7 @@ import signal
 import sys
 from typing import List, Optional
 
-from ltl_locomotion.bag.exceptions import BagError, PlaybackArgumentError
+from ltl_locomotion.bag.exceptions import BagError
 
 DEFAULT_CLOCK_HZ = 40.0  # ros2 bag play --clock default
 

@@ -4,7 +4,6 @@ import os
 
 import pytest
 import yaml
-from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PointStamped
 from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan, Footstep, PlannerStatus
 from mcap.reader import make_reader
