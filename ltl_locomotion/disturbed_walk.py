@@ -13,6 +13,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ltl_locomotion.walk import Scenario, flat_scenario, standing_posture
+
+#: A torque counts as over its limit beyond this [N m]: ProxQP meets the QP's torque bounds to its
+#: eps_abs = 1e-6 (a solved tick was measured at 60.00000024 N m on a 60 N m joint; the backend
+#: clips it), so a stricter check would flag solver tolerance, not a fault.
+TORQUE_LIMIT_TOLERANCE_NM = 1e-6
 from qp_controller.robot_model import load_robot_model
 from qp_controller.walking_controller import ControllerConfig, WalkingController
 from sim_bridge.disturbance import Push
@@ -75,9 +80,8 @@ def run_disturbed(scenario: Scenario | None = None, push: Push | None = None, so
             if not np.isfinite(tau).all():
                 non_finite += 1
             else:
-                ratio = float(np.max(np.abs(tau) / limits))
-                max_ratio = max(max_ratio, ratio)
-                over_limit += int(ratio > 1.0 + 1e-9)
+                max_ratio = max(max_ratio, float(np.max(np.abs(tau) / limits)))
+                over_limit += int(np.any(np.abs(tau) > limits + TORQUE_LIMIT_TOLERANCE_NM))
             statuses[diagnostics.solver_status] += 1
             if diagnostics.safe_command_active and diagnostics.phase != "stop":
                 safe_ticks += 1

@@ -1,0 +1,84 @@
+"""``python -m ltl_locomotion.qp_fault_bench``: longest QP-fault window survived while walking (issue 7).
+
+Walking flat10, the QP fails (qp_controller.fault_injection: "nan" = NaN problem -> "not_finite",
+"infeasible" = contradictory bounds -> "max_iterations") for a window of consecutive 1 ms ticks
+starting at one of several gait phases (solve calls 1200..1600, t = 1.21..1.61 s: one whole 0.4 s
+step); meanwhile the controller sends its safe command (joint PD to the posture held when the
+fault began). Per start the window climbs a ladder until the first fall; a window counts as
+survived when no fall is detected up to 1.5 s after it ends and no torque sent was NaN or beyond
+its limit. Prints per start and kind the longest window survived and, with --json, a JSON object.
+"""
+
+import argparse
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+from ltl_locomotion.disturbed_walk import run_disturbed
+from qp_controller.fault_injection import FaultInjectingSolver, FaultWindow
+
+WINDOWS_TICKS = (10, 25, 50, 75, 100, 150, 200, 300)
+START_CALLS = (1200, 1300, 1400, 1500, 1600)
+SURVIVAL_AFTER_S = 1.5
+
+
+class _Wrap:
+    """Picklable solver_wrapper for run_disturbed."""
+
+    def __init__(self, window: FaultWindow) -> None:
+        self.window = window
+
+    def __call__(self, inner):
+        return FaultInjectingSolver(inner, self.window)
+
+
+def run_ladder(kind: str, first_call: int) -> list[dict]:
+    """Climb WINDOWS_TICKS at one start until the first fall (or bad torque)."""
+    runs = []
+    for ticks in WINDOWS_TICKS:
+        end_s = (first_call + 9 + ticks) * 1e-3 + SURVIVAL_AFTER_S
+        result = run_disturbed(solver_wrapper=_Wrap(FaultWindow(kind, first_call, ticks)), end_time_s=end_s)
+        bad_torque = result.non_finite_torque_ticks + result.over_limit_torque_ticks
+        runs.append({"kind": kind, "first_call": first_call, "window_ms": ticks, "fell": result.fell,
+                     "fall_detail": result.fall_detail, "bad_torque_ticks": bad_torque,
+                     "safe_ticks": result.safe_ticks_walking, "statuses": result.status_counts})
+        if result.fell or bad_torque:
+            break
+    return runs
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point; returns 0."""
+    parser = argparse.ArgumentParser(prog="qp_fault_bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--kinds", nargs="+", default=["nan", "infeasible"])
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args(argv)
+    started = time.perf_counter()
+    jobs = [(k, s) for k in args.kinds for s in START_CALLS]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        results = list(pool.map(run_ladder, *zip(*jobs)))
+    summary = {"windows_ms": WINDOWS_TICKS, "start_calls": START_CALLS, "by_start": []}
+    for runs in results:
+        survived = [r["window_ms"] for r in runs if not r["fell"] and not r["bad_torque_ticks"]]
+        longest = max(survived) if survived else 0
+        first_fail = next((r for r in runs if r["fell"] or r["bad_torque_ticks"]), None)
+        line = {"kind": runs[0]["kind"], "first_call": runs[0]["first_call"], "longest_survived_ms": longest,
+                "first_fall": first_fail, "bad_torque_ticks": sum(r["bad_torque_ticks"] for r in runs)}
+        summary["by_start"].append(line)
+        fall = f"fell at {first_fail['window_ms']} ms: {first_fail['fall_detail']}" if first_fail else "never fell"
+        print(f"{line['kind']:10s} start call {line['first_call']}: longest survived {longest} ms; {fall}; "
+              f"bad torque ticks {line['bad_torque_ticks']}")
+    for kind in args.kinds:
+        values = [b["longest_survived_ms"] for b in summary["by_start"] if b["kind"] == kind]
+        summary[kind] = {"survived_at_every_start_ms": min(values), "longest_at_any_start_ms": max(values)}
+        print(f"{kind}: survived at every start {min(values)} ms, longest at any start {max(values)} ms")
+    summary["wall_time_s"] = time.perf_counter() - started
+    if args.json:
+        print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
