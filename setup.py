@@ -58,6 +58,8 @@ setup(
             "ltl_automaton = ltl_planner.automaton.__main__:main",
             "ltl_plan_bench = ltl_planner.bench:main",
             "ltl_plan_plot = ltl_planner.plot:main",
+            "ltl_push_bench = ltl_locomotion.push_bench:main",
+            "ltl_qp_fault_bench = ltl_locomotion.qp_fault_bench:main",
         ],
     },
 )
