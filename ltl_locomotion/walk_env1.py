@@ -16,6 +16,7 @@ import yaml
 from ltl_locomotion.config_paths import config_directory, resolve_environment
 from qp_controller.lip_plan import _com_samples
 from qp_controller.plan import FEET, Footstep, WalkingPlan
+from qp_controller.walking_controller import ControllerConfig
 from sim_bridge.terrain import terrain_from_environment
 
 FOOT_RADIUS_M = 0.01
@@ -30,6 +31,10 @@ INITIAL_DOUBLE_SUPPORT_S = 0.5
 # the pillar). Not changed in env1.yaml: at 0.2 m φ2/scn1 becomes infeasible (measured).
 BODY_CLEARANCE_M = 0.2
 PACED_STEP_WIDTH_M = 0.2
+# env1's 0.15 m stairs (stairs4 has 0.08 m): the CoM rises 60 % of the next level change during
+# the stance and the swing apex is 5 cm (not 8) above the higher end, else the swing foot comes
+# within 0.45 m of the base (a fall by sim_bridge.fall_detection). Measured: 44 -> 81 of 108 steps.
+ENV1_CONTROLLER_CONFIG = ControllerConfig(com_level_anticipation=0.6, swing_clearance_m=0.05)
 MIN_FIRST_STANCE_S = 0.45
 
 
@@ -112,7 +117,8 @@ def env1_scenario(
         walking_plan = robot_paced_plan_from_result(result, environment)
     else:
         walking_plan = walking_plan_from_result(result, environment, time_scale, keyframe_bounds, com_height_override_m)
-    return Scenario("env1", terrain_from_environment(environment), walking_plan)
+    config = ENV1_CONTROLLER_CONFIG if robot_paced else None
+    return Scenario("env1", terrain_from_environment(environment), walking_plan, config)
 
 
 def robot_paced_plan_from_result(
@@ -137,11 +143,13 @@ def robot_paced_plan_from_result(
     line = [(points[0][:3], float(points[0][3]), 0.0)]
     for k in range(1, len(points)):
         a, b = points[k - 1], points[k]
-        n = sub_steps
-        if abs(a[2] - b[2]) > 1e-6 and not _level_split_ok(a, b, half, height, edge_margin_m):
-            n = 1
-        for i in range(1, n + 1):
-            s = i / n
+        fractions = [i / sub_steps for i in range(1, sub_steps + 1)]
+        if abs(a[2] - b[2]) > 1e-6:
+            # A stair step: one intermediate contact where both its feet stand flat on one tread.
+            ok = [f for f in _STAIR_SPLITS if _split_ok(a, b, f, half, height, edge_margin_m)]
+            fractions = [ok[0], 1.0] if ok else [1.0]
+        n = len(fractions)
+        for s in fractions:
             xyz = a[:3] + s * (b[:3] - a[:3])
             heading = float(a[3] + s * (b[3] - a[3]))
             if n > 1:
@@ -151,7 +159,16 @@ def robot_paced_plan_from_result(
 
     def foot_xyz(xyz, heading_rad, foot):
         side = 1.0 if foot == FEET[0] else -1.0
-        xy = xyz[:2] + side * half * np.array([-np.sin(heading_rad), np.cos(heading_rad)])
+        left = np.array([-np.sin(heading_rad), np.cos(heading_rad)])
+        level = float(height(float(xyz[0]), float(xyz[1])))
+        # Near a level's side edge (the planner keeps only its line point 0.05 m inside) the foot
+        # moves towards the line until it stands edge_margin_m inside the line point's level.
+        for width in np.linspace(half, 0.02, 9):
+            xy = xyz[:2] + side * width * left
+            if _flat_at(xy, height, edge_margin_m, level):
+                break
+        else:
+            xy = xyz[:2] + side * 0.02 * left  # no flat patch: as close to the planner's line as the feet go
         return np.array([xy[0], xy[1], float(height(float(xy[0]), float(xy[1]))) + FOOT_RADIUS_M])
 
     first_foot = FEET[result.steps[0].foot]
@@ -192,15 +209,24 @@ def with_body_clearance(environment, clearance_m: float = BODY_CLEARANCE_M):
     return dataclasses.replace(environment, robot=robot)
 
 
-def _level_split_ok(a: np.ndarray, b: np.ndarray, half_width_m: float, height, edge_margin_m: float) -> bool:
-    """True when the midpoint contact of planner step a -> b has both feet on one flat patch."""
-    mid = 0.5 * (a + b)
-    heading = float(mid[3])
-    left = np.array([-np.sin(heading), np.cos(heading)])
-    for side in (1.0, -1.0):
-        foot = mid[:2] + side * half_width_m * left
-        ring = [foot + edge_margin_m * np.array([np.cos(t), np.sin(t)]) for t in np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)]
-        heights = [float(height(float(x), float(y))) for x, y in [foot, *ring]]
-        if max(heights) - min(heights) > 1e-6:
-            return False
-    return True
+_STAIR_SPLITS = (0.5, 0.4, 0.6, 0.35, 0.65, 0.3, 0.7)
+
+
+def _flat_at(xy: np.ndarray, height, margin_m: float, level_m: float | None = None) -> bool:
+    """True when the terrain is one height within ``margin_m`` of ``xy`` (and equals ``level_m`` if given)."""
+    ring = [xy + margin_m * np.array([np.cos(t), np.sin(t)]) for t in np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)]
+    heights = [float(height(float(x), float(y))) for x, y in [xy, *ring]]
+    if level_m is not None:
+        heights.append(level_m)
+    return max(heights) - min(heights) <= 1e-6
+
+
+def _split_ok(a: np.ndarray, b: np.ndarray, fraction: float, half_width_m: float, height, edge_margin_m: float) -> bool:
+    """True when the contact ``fraction`` of the way along planner step a -> b and both its feet
+    stand ``edge_margin_m`` inside one level that is a's or b's (a stair tread, not the ground beside it)."""
+    mid = a + fraction * (b - a)
+    level = float(height(float(mid[0]), float(mid[1])))
+    if min(abs(level - a[2]), abs(level - b[2])) > 1e-6 or not _flat_at(mid[:2], height, edge_margin_m):
+        return False
+    left = np.array([-np.sin(float(mid[3])), np.cos(float(mid[3]))])
+    return all(_flat_at(mid[:2] + side * half_width_m * left, height, edge_margin_m, level) for side in (1.0, -1.0))

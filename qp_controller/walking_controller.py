@@ -69,6 +69,8 @@ class ControllerConfig:
     swing_kp: float = 600.0
     swing_kd: float = 50.0
     swing_clearance_m: float = 0.08
+    # Swing apex above the higher end when the target is lower than the lift-off (None: as above).
+    swing_clearance_down_m: float | None = None
     swing_target_freeze_phase: float = 0.8
     touchdown_min_phase: float = 0.7
     touchdown_sink_m: float = 0.0
@@ -483,8 +485,12 @@ class WalkingController:
             self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
         # The swing starts after the step's double support (if any) and ends at the scheduled touchdown.
         lift_off_delay = self._swing_start_s - self._step_start_s
+        clearance_m = cfg.swing_clearance_m
+        if cfg.swing_clearance_down_m is not None and self._swing_target[2] < self._swing_start[2] - 0.02:
+            # Stepping down: the swing shank crosses the edge it steps off, so it needs more lift.
+            clearance_m = cfg.swing_clearance_down_m
         sample = swing_sample_timed(
-            self._swing_start, self._swing_target, elapsed - lift_off_delay, duration - lift_off_delay, cfg.swing_clearance_m,
+            self._swing_start, self._swing_target, elapsed - lift_off_delay, duration - lift_off_delay, clearance_m,
             cfg.swing_apex_phase, cfg.swing_horizontal_end_phase, cfg.touchdown_speed_m_s,
         )
         velocity_ref = sample.velocity_in_world
