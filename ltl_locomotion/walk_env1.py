@@ -31,6 +31,7 @@ INITIAL_DOUBLE_SUPPORT_S = 0.5
 # the pillar). Not changed in env1.yaml: at 0.2 m φ2/scn1 becomes infeasible (measured).
 BODY_CLEARANCE_M = 0.2
 PACED_STEP_WIDTH_M = 0.2
+STEP_DOWN_EDGE_MARGIN_M = 0.12
 # env1's 0.15 m stairs (stairs4 has 0.08 m): the CoM rises 60 % of the next level change during
 # the stance and the swing apex is 5 cm (not 8) above the higher end, else the swing foot comes
 # within 0.45 m of the base (a fall by sim_bridge.fall_detection). Measured: 44 -> 81 of 108 steps.
@@ -157,10 +158,17 @@ def robot_paced_plan_from_result(
                 xyz[2] = float(height(float(xyz[0]), float(xyz[1])))
             line.append((xyz, heading, level_change_step_s if n == 1 else step_duration_s))
 
-    def foot_xyz(xyz, heading_rad, foot):
+    def foot_xyz(xyz, heading_rad, foot, stepping_down=False):
         side = 1.0 if foot == FEET[0] else -1.0
         left = np.array([-np.sin(heading_rad), np.cos(heading_rad)])
         level = float(height(float(xyz[0]), float(xyz[1])))
+        if stepping_down:
+            # Landing below the riser it steps off, the shank (inclined back towards the knee)
+            # touches that edge unless the foot lands ~0.12 m from it: narrow the step for that.
+            for width in np.linspace(half, 0.02, 9):
+                xy = xyz[:2] + side * width * left
+                if _flat_at(xy, height, STEP_DOWN_EDGE_MARGIN_M, level):
+                    return np.array([xy[0], xy[1], level + FOOT_RADIUS_M])
         # Near a level's side edge (the planner keeps only its line point 0.05 m inside) the foot
         # moves towards the line until it stands edge_margin_m inside the line point's level.
         for width in np.linspace(half, 0.02, 9):
@@ -177,10 +185,10 @@ def robot_paced_plan_from_result(
     footsteps = [Footstep(other, foot_xyz(xyz0, h0, other), h0, 0.0),
                  Footstep(first_foot, foot_xyz(xyz0, h0, first_foot), h0, INITIAL_DOUBLE_SUPPORT_S)]
     time_s = INITIAL_DOUBLE_SUPPORT_S
-    for xyz, heading, duration in line[1:]:
+    for (previous, _, _), (xyz, heading, duration) in zip(line[:-1], line[1:]):
         foot = FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0]
         time_s += duration
-        footsteps.append(Footstep(foot, foot_xyz(xyz, heading, foot), heading, time_s))
+        footsteps.append(Footstep(foot, foot_xyz(xyz, heading, foot, xyz[2] < previous[2] - 1e-6), heading, time_s))
     return WalkingPlan(tuple(footsteps), _com_rising_with_steps(_com_samples(footsteps, com_height_m), footsteps),
                        com_height_m=com_height_m, terrain_height_m=height)
 
