@@ -18,3 +18,27 @@ def test_stairs4_climbs_all_four_stairs_without_falling():
     assert result.steps_completed == result.steps_planned == 8
     assert result.safe_command_ticks == 0
     assert result.foot_error_max_m < 0.25
+
+
+def test_env1_paced_footholds_stand_flat_and_the_com_rises_with_the_stair():
+    import numpy as np
+
+    from ltl_locomotion.walk_env1 import _com_rising_with_steps, _flat_at
+    from qp_controller.plan import Footstep
+
+    # A 0.15 m tread for x >= 1.0.
+    def height(x, y):
+        return 0.15 if x >= 1.0 else 0.0
+
+    assert _flat_at(np.array([0.9, 0.0]), height, 0.06)
+    assert not _flat_at(np.array([0.97, 0.0]), height, 0.06)
+    assert _flat_at(np.array([1.1, 0.0]), height, 0.06, 0.15) and not _flat_at(np.array([1.1, 0.0]), height, 0.06, 0.0)
+    steps = [Footstep("right_foot", np.array([0.0, -0.1, 0.01]), 0.0, 0.0),
+             Footstep("left_foot", np.array([0.0, 0.1, 0.01]), 0.0, 0.5),
+             Footstep("right_foot", np.array([1.2, -0.1, 0.16]), 0.0, 1.0),
+             Footstep("left_foot", np.array([1.4, 0.1, 0.16]), 0.0, 1.5)]
+    samples = np.array([[t, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0] for t in np.arange(0.0, 2.0, 0.01)])
+    risen = _com_rising_with_steps(samples, steps)
+    z = dict(zip(np.round(risen[:, 0], 2), risen[:, 3]))
+    assert z[0.5] == 0.7 and abs(z[0.75] - 0.775) < 1e-9 and abs(z[0.99] - 0.7 - 0.15) < 1e-3
+    assert z[1.2] == 0.7  # the rows after the step up are not changed again
