@@ -15,7 +15,7 @@ import sys
 import threading
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -187,7 +187,11 @@ def main(args=None) -> int:
         except (LtlPlannerError, LtlLocomotionError) as error:
             print(f"planner_node: cannot start: {error}", file=sys.stderr)
             return 2
-        executor = MultiThreadedExecutor(num_threads=2)
+        # Single-threaded on purpose: every callback is bounded (the search runs in a worker
+        # process), all share one mutually exclusive group anyway, and MultiThreadedExecutor's
+        # spin_once returns before its pool has taken the message, so the loop re-waits on a
+        # still-ready subscription and busy-spins (seen: 100 % CPU and 6x slower answers).
+        executor = SingleThreadedExecutor()
         executor.add_node(node)
         try:
             while not stop_requested.is_set() and rclpy.ok():
