@@ -71,6 +71,10 @@ def options_from_args(args: argparse.Namespace):
     return options
 
 
+#: How long the end of a replay waits for reliable subscribers to acknowledge its last messages [s].
+ACKNOWLEDGE_TIMEOUT_S = 5.0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     """Entry point of ltl_replay; returns the exit code (2 on bad input)."""
     from ltl_locomotion.bag.playback_schedule import check_topics_exist, select_messages, topic_selected
@@ -121,6 +125,11 @@ def main(argv: Optional[List[str]] = None) -> int:
             if options.delay_s > 0:
                 keyboard.poll(options.delay_s)
             node.play(messages, start_time_ns, keyboard, lambda: bool(stop_requested), on_state=logger.info)
+            # Reliable samples still in flight when the process exits are lost (seen: the last
+            # message of a bag missing at the subscriber): wait until every reader acknowledged.
+            unacknowledged = node.wait_for_acknowledgements(timeout_s=ACKNOWLEDGE_TIMEOUT_S)
+            if unacknowledged:
+                logger.warning(f"not acknowledged by every subscriber within {ACKNOWLEDGE_TIMEOUT_S:g} s: {', '.join(unacknowledged)}")
     finally:
         logger.info(f"published {node.published_count} messages")
         node.destroy_node()

@@ -89,6 +89,16 @@ class ReplayNode(Node):
                 return unmatched
             time.sleep(0.01)
 
+    def wait_for_acknowledgements(self, timeout_s: float) -> List[str]:
+        """Wait until reliable readers acknowledged every sample; returns the topics that did not."""
+        deadline = time.monotonic() + timeout_s
+        unacknowledged = []
+        for topic, publisher in self.publishers_by_topic.items():
+            remaining_s = max(deadline - time.monotonic(), 0.0)
+            if not publisher.wait_for_all_acked(Duration(nanoseconds=int(remaining_s * 1e9))):
+                unacknowledged.append(topic)
+        return unacknowledged
+
     def publish_clock(self, bag_time_ns: int) -> None:
         """Publish /clock at the bag time being played."""
         message = Clock()
