@@ -9,7 +9,7 @@ Installed two ways, from the same file:
 import os
 from glob import glob
 
-from setuptools import find_packages, setup
+from setuptools import Extension, find_packages, setup
 
 PACKAGE_NAME = "ltl_locomotion"
 
@@ -25,6 +25,14 @@ def _config_data_files():
     return entries
 
 
+# The planner's compiled A* (ltl_planner/search/_astar_core.c; why: docs/planner.md). No FMA
+# contraction, so that it computes every float exactly as the Python engine does.
+ASTAR_CORE = Extension(
+    "ltl_planner.search._astar_core",
+    sources=["ltl_planner/search/_astar_core.c"],
+    extra_compile_args=["-O2", "-ffp-contract=off", "-std=c11", "-D_GNU_SOURCE"],
+)
+
 setup(
     name=PACKAGE_NAME,
     version="0.1.0",
@@ -34,6 +42,7 @@ setup(
         (os.path.join("share", PACKAGE_NAME), ["package.xml"]),
         *_config_data_files(),
     ],
+    ext_modules=[ASTAR_CORE],
     install_requires=["setuptools"],
     zip_safe=False,
     maintainer="ltl_locomotion maintainers",

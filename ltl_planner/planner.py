@@ -24,6 +24,8 @@ from ltl_planner.search.successors import AutomatonRunner, SearchNode, Successor
 from ltl_planner.search.turn_bound import TurnBound
 
 HEURISTICS = ("none", "nearest", "levelset_euclidean", "product", "levelset_distance", "levelset")
+# "compiled": search/_astar_core.c; "python": astar.py + successors.py. Same expansions, same plans.
+ENGINES = ("compiled", "python")
 # Eq. (18): R = diag(3.33, 0) on u = (delta psi, l), G = 0 on v.
 R_MATRIX = np.diag([3.33, 0.0])
 G_MATRIX = np.zeros((3, 3))
@@ -157,7 +159,7 @@ def _max_speed(env) -> float:
 def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: float = 30.0,
          should_stop=None, max_expansions=None, duplicate_detection: bool = True,
          lattice: Lattice = None, sample_period_s: float = 0.02, heuristic_cell_m: float = 0.2,
-         problem: PlanningProblem = None) -> PlanResult:
+         problem: PlanningProblem = None, engine: str = "compiled") -> PlanResult:
     """Plan footsteps and a CoM trajectory that satisfy the LTL ``formula`` (Problem 1, eq. 4).
 
     Args:
@@ -173,6 +175,8 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
         sample_period_s: Delta t of Alg. 1 line 5 [s].
         heuristic_cell_m: grid cell of the heuristics and of the feasibility pre-check [m].
         problem: a PlanningProblem from build_problem() to reuse (its build time is then not counted).
+        engine: "compiled" (default; search/_astar_core.c, built by `make setup`) or "python" (the
+            reference engine, astar.py). Both expand the same nodes and return the same plan.
 
     Raises:
         UnknownPropositionError: the formula names a proposition the environment lacks.
@@ -181,6 +185,12 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
     """
     if heuristic not in HEURISTICS:
         raise PlannerUsageError(f"unknown heuristic {heuristic!r}; expected one of {', '.join(HEURISTICS)}")
+    if engine not in ENGINES:
+        raise PlannerUsageError(f"unknown engine {engine!r}; expected one of {', '.join(ENGINES)}")
+    if engine == "compiled":
+        from ltl_planner.search.compiled import load_core
+
+        load_core()  # a missing build is an error before any work, with the fix in its message
     started = time.perf_counter()
     if problem is None:
         problem = build_problem(env, formula, scenario, sample_period_s, heuristic_cell_m)
@@ -197,18 +207,24 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
         result.reason = _infeasibility_reason(env, dfa)
     else:
         turn = problem.turn if heuristic in _WITH_TURN else None
-
-        grid_value = grid.lookup(heuristic)
-
-        def h(node):
-            value = grid_value(node.q, node.x, node.y)
-            if turn is not None and value != math.inf:
-                value += turn.chain_value(node.q, node.x, node.y, node.heading)
-            return value
-
         remaining = None if timeout_s is None else max(timeout_s - (time.perf_counter() - started), 0.0)
-        outcome = astar(start, problem.generator, h, lattice=(lattice or Lattice()) if duplicate_detection else None,
-                        timeout_s=remaining, max_expansions=max_expansions, should_stop=should_stop)
+        lattice = (lattice or Lattice()) if duplicate_detection else None
+        if engine == "compiled":
+            from ltl_planner.search.compiled import CompiledSearch
+
+            search = CompiledSearch(problem, heuristic, turn is not None, lattice)
+            outcome = search.run(start, timeout_s=remaining, max_expansions=max_expansions, should_stop=should_stop)
+        else:
+            grid_value = grid.lookup(heuristic)
+
+            def h(node):
+                value = grid_value(node.q, node.x, node.y)
+                if turn is not None and value != math.inf:
+                    value += turn.chain_value(node.q, node.x, node.y, node.heading)
+                return value
+
+            outcome = astar(start, problem.generator, h, lattice=lattice, timeout_s=remaining,
+                            max_expansions=max_expansions, should_stop=should_stop)
         result.expanded_nodes = outcome.expanded_nodes
         result.generated_nodes = outcome.generated_nodes
         result.reason = outcome.reason

@@ -210,15 +210,10 @@ class GridHeuristic:
             return product
         return max(product, float(self.euclid_levelset[q, i, j]))
 
-    def lookup(self, kind: str):
-        """``value`` for one ``kind`` as a closure over a precomputed table (same numbers, ~5x faster).
-
-        The search calls it once per generated node; the field is combined once here and read
-        as nested lists, so a call is two clamped index computations and three list reads.
-        """
-        nq = self.num_states
+    def field(self, kind: str) -> np.ndarray:
+        """The heuristic ``kind`` as a (num_states, nx, ny) array: ``value`` at every cell (accepting rows 0)."""
         if kind == "none":
-            return lambda q, x, y: 0.0
+            return np.zeros((self.num_states, self.nx, self.ny))
         with np.errstate(invalid="ignore"):
             product = self.cell_m * np.maximum(self.product - 1.0, 0.0)
         fields = {"nearest": self.euclid_nearest, "levelset_euclidean": self.euclid_levelset,
@@ -227,9 +222,20 @@ class GridHeuristic:
         if field is None:
             field = np.maximum(product, self.euclid_levelset)
         field = np.array(field, dtype=float)
-        for q in range(nq):
+        for q in range(self.num_states):
             if self.accepting[q]:
                 field[q] = 0.0
+        return field
+
+    def lookup(self, kind: str):
+        """``value`` for one ``kind`` as a closure over a precomputed table (same numbers, ~5x faster).
+
+        The search calls it once per generated node; the field is combined once here and read
+        as nested lists, so a call is two clamped index computations and three list reads.
+        """
+        if kind == "none":
+            return lambda q, x, y: 0.0
+        field = self.field(kind)
         table = field.tolist()
         ox, oy, cell = self.origin[0], self.origin[1], self.cell_m
         last_i, last_j = self.nx - 1, self.ny - 1
