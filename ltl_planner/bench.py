@@ -1,9 +1,13 @@
 """Table I of the paper, re-measured: ``python -m ltl_planner.bench`` (writes bench/table1.md, .json).
 
 For each environment x scenario x task it runs this planner (lattice duplicate detection,
-heuristic "levelset"), then, in the same process, the paper-faithful baseline (nearest-set
-heuristic, no duplicate detection, a node budget) on feasible cases, and the uniform-cost search
-on the same lattice for env1 so that the cost can be compared with the optimum.
+heuristic "levelset", compiled engine), the same planner on the pure-Python engine (which must
+give the same expansions and cost: the figure that justifies the compiled core), then, in the
+same process, the paper-faithful baseline (nearest-set heuristic, no duplicate detection, a node
+budget) on feasible cases, and the uniform-cost search on the same lattice for env1 so that the
+cost can be compared with the optimum. The baseline runs on the same compiled engine by default,
+so its ratios measure only what the algorithm changes (heuristic, duplicate detection), not the
+language.
 """
 
 import argparse
@@ -11,6 +15,7 @@ import json
 import math
 import os
 import platform
+import resource
 import time
 from pathlib import Path
 
@@ -48,10 +53,14 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="bench", help="output folder (default bench/)")
     parser.add_argument("--timeout-s", type=float, default=120.0, help="per-case search limit [s]")
-    parser.add_argument("--baseline-budget", type=int, default=1000000,
-                        help="node budget of the paper-faithful baseline (expansions)")
-    parser.add_argument("--baseline-time-s", type=float, default=20.0,
+    parser.add_argument("--baseline-budget", type=int, default=10000000,
+                        help="node budget of the paper-faithful baseline (expansions; ~3 GB of nodes at 10M)")
+    parser.add_argument("--baseline-time-s", type=float, default=60.0,
                         help="time budget of the paper-faithful baseline per case [s]")
+    parser.add_argument("--baseline-engine", choices=("compiled", "python"), default="compiled",
+                        help="search engine of the baseline (default: the same compiled engine as ours)")
+    parser.add_argument("--skip-python-engine", action="store_true",
+                        help="do not re-run our planner on the pure-Python engine")
     parser.add_argument("--uniform-timeout-s", type=float, default=120.0,
                         help="limit of the uniform-cost optimum runs on env1 [s]")
     parser.add_argument("--envs", default="env1,env2,env3")
@@ -68,11 +77,19 @@ def main(argv=None) -> int:
                 row = {"env": env_name, "scenario": scenario, "task": task, "ours": _row(ours, cpu),
                        "paper": dict(zip(("cost", "expanded_nodes", "planning_time_s"),
                                          PAPER.get((env_name, scenario, task), (None,) * 3)))}
+                if not args.skip_python_engine:
+                    python, cpu = _timed_plan(env, tasks[task], scenario=scenario, heuristic="levelset",
+                                              timeout_s=args.timeout_s, engine="python")
+                    row["python_engine"] = _row(python, cpu)
+                    row["python_engine"]["same_search"] = (
+                        (python.status, python.cost, python.expanded_nodes, python.generated_nodes)
+                        == (ours.status, ours.cost, ours.expanded_nodes, ours.generated_nodes))
                 if ours.status == "succeeded" and not args.skip_baseline:
                     base, cpu = _timed_plan(env, tasks[task], scenario=scenario, heuristic="nearest",
                                             duplicate_detection=False, max_expansions=args.baseline_budget,
-                                            timeout_s=args.baseline_time_s)
+                                            timeout_s=args.baseline_time_s, engine=args.baseline_engine)
                     row["baseline"] = _row(base, cpu)
+                    row["baseline"]["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
                     row["baseline"]["budget_exhausted"] = base.status != "succeeded"
                     row["baseline"]["exhausted"] = ("" if base.status == "succeeded" else
                                                     "nodes" if "budget" in base.reason else "time")
@@ -86,6 +103,7 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     meta = {"machine": platform.processor() or platform.machine(), "python": platform.python_version(),
             "date": time.strftime("%Y-%m-%d %H:%M"), "baseline_budget": args.baseline_budget,
+            "baseline_engine": args.baseline_engine,
             "load_average_1min_at_end": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
             "baseline_time_s": args.baseline_time_s}
     (out / "table1.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1, default=str))
@@ -107,6 +125,9 @@ def _line(row) -> str:
     o = row["ours"]
     text = (f"{row['env']} {row['scenario']} {row['task']}: {o['status']} cost {_fmt(o['cost'])} "
             f"expanded {o['expanded_nodes']} time {o['planning_time_s']:.3f} s")
+    if "python_engine" in row:
+        p = row["python_engine"]
+        text += f" | python engine {p['planning_time_s']:.2f} s {'same search' if p['same_search'] else 'DIFFERENT'}"
     if "baseline" in row:
         b = row["baseline"]
         text += f" | baseline {b['status']} exp {b['expanded_nodes']} {b['planning_time_s']:.2f} s"
@@ -124,19 +145,22 @@ def _markdown(rows, meta) -> str:
         f"{meta['python']}). Paper numbers are from its Table I (other machine, other environments: "
         f"the paper gives no coordinates, so costs are not comparable in absolute value). Baseline = "
         f"paper-faithful A* (nearest-set heuristic, no duplicate detection) with a budget of "
-        f"{meta['baseline_budget']} expansions and {meta['baseline_time_s']} s per case, same machine, same "
-        f"run; where it exhausts a budget (N = nodes, T = time) the ratios are lower bounds (marked >=). "
+        f"{meta['baseline_budget']} expansions and {meta['baseline_time_s']} s per case, on the "
+        f"{meta.get('baseline_engine', 'python')} engine, same machine, same run; where it exhausts a "
+        f"budget (N = nodes, T = time) the ratios are lower bounds (marked >=). Python engine = our "
+        f"planner on the pure-Python engine (same expansions and cost, checked per row). "
         f"Times are wall clock; CPU is this process's CPU time (1-min load average at the end of the run: "
         f"{_fmt(meta.get('load_average_1min_at_end'), 2)} on this machine's {os.cpu_count()} cores).",
         "",
-        "| env | scn | task | cost | expanded | time [s] | CPU [s] | paper cost | paper expanded | paper time [s] "
-        "| baseline expanded | baseline time [s] | expansions ratio | speed-up | uniform-cost cost |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| env | scn | task | cost | expanded | time [s] | CPU [s] | Python engine [s] | paper cost "
+        "| paper expanded | paper time [s] | baseline expanded | baseline time [s] | expansions ratio | speed-up "
+        "| CPU speed-up | uniform-cost cost |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
         o, p = row["ours"], row["paper"]
         b, u = row.get("baseline"), row.get("uniform_cost")
-        ratio = speed = base_exp = base_time = "-"
+        ratio = speed = cpu_speed = base_exp = base_time = "-"
         if b is not None:
             mark = ">=" if b["budget_exhausted"] else ""
             which = {"nodes": " (N)", "time": " (T)"}.get(b.get("exhausted", ""), "")
@@ -144,13 +168,29 @@ def _markdown(rows, meta) -> str:
             base_time = f"{b['planning_time_s']:.2f}"
             ratio = f"{mark}{b['expanded_nodes'] / max(o['expanded_nodes'], 1):.2f}"
             speed = f"{mark}{b['planning_time_s'] / max(o['planning_time_s'], 1e-9):.2f}"
+            if b.get("cpu_time_s") and o.get("cpu_time_s"):
+                cpu_speed = f"{mark}{b['cpu_time_s'] / max(o['cpu_time_s'], 1e-9):.2f}"
         uniform = "-" if u is None else f"{_fmt(u['cost'])} ({u['status']}, {u['expanded_nodes']} exp)"
+        py = row.get("python_engine")
+        py_text = "-" if py is None else f"{py['planning_time_s']:.3f}" + ("" if py["same_search"] else " (DIFFERENT)")
         lines.append(
             f"| {row['env']} | {row['scenario']} | {row['task']} | {_fmt(o['cost'])} | {o['expanded_nodes']} | "
-            f"{o['planning_time_s']:.3f} | {_fmt(o.get('cpu_time_s'))} | {_fmt(p['cost'])} | {_fmt(p['expanded_nodes'])} | "
-            f"{_fmt(p['planning_time_s'])} | {base_exp} | {base_time} | {ratio} | {speed} | {uniform} |")
+            f"{o['planning_time_s']:.3f} | {_fmt(o.get('cpu_time_s'))} | {py_text} | {_fmt(p['cost'])} | "
+            f"{_fmt(p['expanded_nodes'])} | "
+            f"{_fmt(p['planning_time_s'])} | {base_exp} | {base_time} | {ratio} | {speed} | {cpu_speed} | {uniform} |")
     total = sum(r["ours"]["planning_time_s"] for r in rows)
-    lines += ["", f"Total planning time of the {len(rows)} cases: {total:.2f} s (paper: about 270 s).", ""]
+    lines += ["", f"Total planning time of the {len(rows)} cases: {total:.2f} s (paper: about 270 s)."]
+    python_rows = [r["python_engine"] for r in rows if "python_engine" in r]
+    if python_rows:
+        python_total = sum(p["planning_time_s"] for p in python_rows)
+        same = sum(p["same_search"] for p in python_rows)
+        lines.append(f"The same {len(python_rows)} searches on the pure-Python engine: {python_total:.2f} s "
+                     f"({python_total / max(total, 1e-9):.1f}x the compiled engine); identical expansions and "
+                     f"costs in {same} of {len(python_rows)} cases.")
+    peaks = [r["baseline"].get("peak_rss_mb") for r in rows if "baseline" in r]
+    if peaks and peaks[-1] is not None:
+        lines.append(f"Peak resident memory of the process (baseline included): {max(peaks):.0f} MB.")
+    lines.append("")
     lines += _targets(rows, total)
     return "\n".join(lines)
 
@@ -165,20 +205,26 @@ def _targets(rows, total) -> list:
     lines = ["Targets of issue 4 against this run:", "",
              f"* all 12 cases under 5 s together: {len(rows)} cases took {total:.2f} s, "
              f"{verdict(total < 5.0 and len(rows) == 12)}"]
-    ratios = []
+    ratios, cpu_ratios = [], []
     for r in feasible:
         b = r.get("baseline")
         if b is None:
             continue
         ratios.append((b["planning_time_s"] / max(r["ours"]["planning_time_s"], 1e-9),
                        b["expanded_nodes"] / max(r["ours"]["expanded_nodes"], 1), b["budget_exhausted"]))
+        if b.get("cpu_time_s") and r["ours"].get("cpu_time_s"):
+            cpu_ratios.append(b["cpu_time_s"] / max(r["ours"]["cpu_time_s"], 1e-9))
     if ratios:
         worst_t, worst_e = min(t for t, _, _ in ratios), min(e for _, e, _ in ratios)
         bound = " (lower bounds: the baseline exhausted its budget)" if all(x for _, _, x in ratios) else ""
         fast = sum(t >= 20 for t, _, _ in ratios)
         few = sum(e >= 10 for _, e, _ in ratios)
-        lines.append(f"* >= 20x faster than the baseline: {fast} of {len(ratios)} cases, smallest ratio "
+        lines.append(f"* >= 20x faster than the baseline (wall clock): {fast} of {len(ratios)} cases, smallest ratio "
                      f"{worst_t:.2f}{bound}, {verdict(worst_t >= 20)}")
+        if cpu_ratios:
+            lines.append(f"* >= 20x faster than the baseline (process CPU time, insensitive to other jobs on the "
+                         f"machine): {sum(t >= 20 for t in cpu_ratios)} of {len(cpu_ratios)} cases, smallest "
+                         f"ratio {min(cpu_ratios):.2f}{bound}, {verdict(min(cpu_ratios) >= 20)}")
         lines.append(f"* >= 10x fewer expansions: {few} of {len(ratios)} cases, smallest ratio "
                      f"{worst_e:.2f}{bound}, {verdict(worst_e >= 10)}")
     if infeasible:

@@ -227,7 +227,12 @@ static uint64_t key_hash(const Key *k) {
     h = mix(h, (uint64_t)k->ih);
     h = mix(h, bits_of(k->v0));
     h = mix(h, bits_of(k->z0));
-    return h ^ (h >> 29);
+    /* splitmix64 finaliser: the lattice indices are small integers; spread them over all bits. */
+    h ^= h >> 30;
+    h *= 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebULL;
+    return h ^ (h >> 31);
 }
 
 static int key_equal(const Key *a, const Key *b) {
