@@ -12,6 +12,15 @@ Controller side (qp_controller.plan.WalkingPlan): footsteps[0] and [1] are the i
 ``initial_double_support_s``; footsteps[k + 1] = p_k touches down at that offset + zeta_{k-1}
 (the stance switches to p_k at the switching time of step k - 1). The planned CoM samples are
 shifted by the same offset, after the LIP lead-in from rest of qp_controller.lip_plan.
+
+Replacement plans (``replacement_plan_from_messages``, docs/preemption.md): a plan the planner made
+from a step boundary of a walk (p_0 on the foot that touches down there) is walked from that
+touchdown, without a stop: footsteps[0] is the other foot where it stands, footsteps[1] = p_0 with
+no initial double support (both at t = 0), and the planner's clock is shifted by the time the
+planner's own step 0 takes from its switch to its end (touchdown to apex of the LIP), so that
+p_0's touchdown comes as long before the apex over it as p_1's does before the apex over p_1.
+``start_contact_xy`` is the inverse of the foot placement: the planner's contact point p_0 for a
+foot standing at a given point.
 """
 
 from dataclasses import dataclass
@@ -57,19 +66,7 @@ def walking_plan_from_messages(
     from qp_controller.plan import Footstep, WalkingPlan
 
     steps = list(footstep_plan.footsteps)
-    if footstep_plan.task != com_trajectory.task:
-        raise PlanConversionError(
-            f"/plan/footsteps is for task {footstep_plan.task!r} but /plan/com_trajectory for "
-            f"{com_trajectory.task!r}; fix: wait for the pair the planner publishes together"
-        )
-    if len(steps) < 2:
-        raise PlanConversionError(
-            f"the footstep plan has {len(steps)} footsteps; a walk needs p_0 and at least one step"
-        )
-    if len(com_trajectory.samples) < 2:
-        raise PlanConversionError(
-            f"the CoM trajectory has {len(com_trajectory.samples)} samples; it needs at least 2"
-        )
+    _check_pair(footstep_plan, com_trajectory)
     offset_s = settings.initial_double_support_s
     first = steps[0]
     other_foot = RIGHT if first.foot == LEFT else LEFT
@@ -114,3 +111,95 @@ def _foot_position(step, foot: int, settings: ConversionSettings) -> np.ndarray:
     left_unit = np.array([-np.sin(step.heading_rad), np.cos(step.heading_rad), 0.0])
     contact = np.array([step.position.x, step.position.y, step.position.z])
     return contact + side * 0.5 * settings.step_width_m * left_unit + np.array([0.0, 0.0, FOOT_RADIUS_M])
+
+
+def foot_name(foot: int) -> str:
+    """qp_controller foot name of a Footstep.LEFT / Footstep.RIGHT value."""
+    try:
+        return _FOOT_NAMES[int(foot)]
+    except KeyError:
+        raise PlanConversionError(f"foot = {foot!r} is neither LEFT (0) nor RIGHT (1); fix the message") from None
+
+
+def start_contact_xy(foot_xy, heading_rad: float, foot: int, settings: ConversionSettings = ConversionSettings()) -> tuple:
+    """The planner's contact point p_0 (x, y) [m] for ``foot`` standing at ``foot_xy`` [m] with
+    heading ``heading_rad``: half the step width towards the body's centre line (the inverse of
+    the placement in walking_plan_from_messages)."""
+    side = 1.0 if int(foot) == LEFT else -1.0
+    left_unit = np.array([-np.sin(heading_rad), np.cos(heading_rad)])
+    point = np.asarray(foot_xy, dtype=float)[:2] - side * 0.5 * settings.step_width_m * left_unit
+    return float(point[0]), float(point[1])
+
+
+def initial_stance_position(footstep_plan, settings: ConversionSettings = ConversionSettings()) -> tuple:
+    """(foot name, sphere-centre position [m]) of the plan's p_0 foot, as the conversions place it."""
+    if len(footstep_plan.footsteps) == 0:
+        raise PlanConversionError("the footstep plan has no footsteps; fix: send p_0 .. p_K")
+    first = footstep_plan.footsteps[0]
+    return foot_name(first.foot), _foot_position(first, int(first.foot), settings)
+
+
+def replacement_plan_from_messages(
+    footstep_plan, com_trajectory, other_foot_position_in_world, settings: ConversionSettings = ConversionSettings(),
+    terrain_height_m=None,
+):
+    """WalkingPlan that takes over a walk at the touchdown of p_0 (module docstring).
+
+    ``other_foot_position_in_world``: sphere centre of the foot that is not p_0's, on the ground
+    at that touchdown [m]. ``terrain_height_m`` as in walking_plan_from_messages.
+
+    Raises:
+        PlanConversionError: as walking_plan_from_messages.
+    """
+    from qp_controller.exceptions import PlanError
+    from qp_controller.plan import Footstep, WalkingPlan
+
+    steps = list(footstep_plan.footsteps)
+    _check_pair(footstep_plan, com_trajectory)
+    first = steps[0]
+    # The planner's step 0 runs from the apex over p_0 to the apex over p_1, p_1 touching down at its
+    # switch: p_0 touched down that long before its apex.
+    offset_s = float(first.end_time_s - first.switch_time_s)
+    if not offset_s > 0.0:
+        raise PlanConversionError(
+            f"footsteps[0] has end_time_s - switch_time_s = {offset_s} s; a replacement needs the planner's step 0 "
+            "to end after its switch (> 0)"
+        )
+    other = np.array(other_foot_position_in_world, dtype=float).reshape(3)
+    walking_steps = [
+        Footstep(_FOOT_NAMES[1 - int(first.foot)], other, float(first.heading_rad), 0.0),
+        Footstep(_FOOT_NAMES[int(first.foot)], _foot_position(first, int(first.foot), settings), float(first.heading_rad), 0.0),
+    ]
+    for k in range(1, len(steps)):
+        step = steps[k]
+        walking_steps.append(
+            Footstep(_FOOT_NAMES[int(step.foot)], _foot_position(step, int(step.foot), settings),
+                     float(step.heading_rad), offset_s + float(steps[k - 1].switch_time_s))
+        )
+    rows = np.array([
+        [s.time_s + offset_s, s.position.x, s.position.y, s.position.z, s.velocity.x, s.velocity.y, s.velocity.z]
+        for s in com_trajectory.samples
+    ])
+    stance_z = np.array([steps[min(int(s.step_index), len(steps) - 1)].position.z for s in com_trajectory.samples])
+    com_height_m = float(np.median(rows[:, 3] - stance_z))
+    try:
+        return WalkingPlan(tuple(walking_steps), rows, com_height_m=com_height_m, terrain_height_m=terrain_height_m)
+    except PlanError as error:
+        raise PlanConversionError(f"the planner's footsteps are not a walk the controller can track: {error}") from error
+
+
+def _check_pair(footstep_plan, com_trajectory) -> None:
+    steps = footstep_plan.footsteps
+    if footstep_plan.task != com_trajectory.task:
+        raise PlanConversionError(
+            f"/plan/footsteps is for task {footstep_plan.task!r} but /plan/com_trajectory for "
+            f"{com_trajectory.task!r}; fix: wait for the pair the planner publishes together"
+        )
+    if len(steps) < 2:
+        raise PlanConversionError(
+            f"the footstep plan has {len(steps)} footsteps; a walk needs p_0 and at least one step"
+        )
+    if len(com_trajectory.samples) < 2:
+        raise PlanConversionError(
+            f"the CoM trajectory has {len(com_trajectory.samples)} samples; it needs at least 2"
+        )

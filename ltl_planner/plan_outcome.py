@@ -3,7 +3,7 @@
 The node turns a PlanOutcome into ROS messages (ltl_planner.messages); nothing here imports ROS.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -100,3 +100,18 @@ class PlanOutcome:
     def num_steps(self) -> int:
         """K, the number of steps (p_0 is the initial stance, so K = len(steps) - 1)."""
         return max(0, len(self.steps) - 1)
+
+
+def with_first_foot(outcome: PlanOutcome, first_foot: int) -> PlanOutcome:
+    """``outcome`` with its stance feet relabelled so that p_0 stands on ``first_foot`` (LEFT or
+    RIGHT), the feet still alternating. The planner's biped is point-footed with its contacts on
+    the CoM line and always starts on LEFT; a plan from a step boundary of a walk must start on
+    the foot that touches down there (docs/preemption.md). Positions are unchanged."""
+    if first_foot not in (LEFT, RIGHT):
+        from ltl_planner.exceptions import PlannerUsageError
+
+        raise PlannerUsageError(f"first_foot = {first_foot!r} must be LEFT ({LEFT}) or RIGHT ({RIGHT}); fix the start")
+    if not outcome.steps or outcome.steps[0].foot == first_foot:
+        return outcome
+    steps = tuple(replace(step, foot=1 - step.foot) for step in outcome.steps)
+    return replace(outcome, steps=steps)

@@ -9,6 +9,12 @@ Planning runs in a worker process (ltl_planner.planning_worker): the /task callb
 work only (a length check, a pipe write, a kill of the preempted worker), so the executor stays
 responsive whatever the task; a new task preempts the running one; each task gets exactly one
 final status: succeeded, infeasible, rejected, failed or preempted.
+
+A task that arrives while the robot walks (docs/preemption.md) is planned from the controller's
+latest /controller/step_boundary (ltl_locomotion_msgs/StepBoundary, latched): p_0 is the foot
+that touches down there, so the controller can switch to the new plan at that touchdown. A
+boundary whose touchdown time has passed on this node's clock (the walk is over, or no simulation
+clock) is ignored and the task is planned from the environment's start pose.
 """
 
 import sys
@@ -21,10 +27,10 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
 
-from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus
+from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus, StepBoundary
 from ltl_planner import messages
 from ltl_planner.plan_outcome import PLANNING, REJECTED, SUCCEEDED, PlanOutcome
-from ltl_planner.planning_worker import PlanningJob, PlanningWorker, WorkerConfig
+from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
 from nav_msgs.msg import Path
 from visualization_msgs.msg import MarkerArray
 
@@ -114,11 +120,27 @@ class PlannerNode(Node):
         # Reliable, volatile like the default QoS of `ros2 topic pub` (compatible with it); a history of
         # 100 rides out a burst while the executor catches up instead of silently keeping the last 10.
         self.create_subscription(String, "/task", self._on_task, TASK_QOS)
+        self._step_boundary = None
+        self.create_subscription(StepBoundary, "/controller/step_boundary", self._on_step_boundary, LATCHED_QOS)
         self.create_timer(TIMEOUT_CHECK_PERIOD_S, self._worker.check_timeout)
         self.get_logger().info(f"planning in {environment_path}; waiting for tasks on /task")
 
     def _now(self):
         return self.get_clock().now().to_msg()
+
+    def _on_step_boundary(self, message: StepBoundary) -> None:
+        self._step_boundary = message
+
+    def _replan_start(self) -> ReplanStart | None:
+        """Where a task received now is planned from: the walk's next usable step boundary, or None
+        (the environment's start pose) when there is none ahead on this node's clock."""
+        boundary = self._step_boundary
+        if boundary is None:
+            return None
+        now_s = self.get_clock().now().nanoseconds * 1e-9
+        if boundary.touchdown_time_s <= now_s:
+            return None
+        return replan_start_from_boundary(boundary)
 
     def _on_task(self, message: String) -> None:
         task = message.data
@@ -137,8 +159,20 @@ class PlannerNode(Node):
             self._worker.preempt(shown)
             return
         self.get_logger().info(f"task {job_id}: {task!r}")
-        self._publish_outcome(PlanOutcome(job_id, task, PLANNING, "translating the task and searching"))
-        self._worker.submit(PlanningJob(job_id, task), self._timeout_s)
+        start = self._replan_start()
+        if start is None:
+            detail = "translating the task and searching"
+        else:
+            boundary = self._step_boundary
+            detail = (f"translating the task and searching from step boundary {start.touchdown_index} of the walk "
+                      f"(touchdown expected at t = {boundary.touchdown_time_s:.3f} s)")
+            self.get_logger().info(
+                f"task {job_id}: the robot is walking; planning from step boundary {start.touchdown_index}: "
+                f"p_0 = ({start.position_xy[0]:.3f}, {start.position_xy[1]:.3f}) m, heading {start.heading_rad:.3f} rad, "
+                f"touchdown expected at t = {boundary.touchdown_time_s:.3f} s"
+            )
+        self._publish_outcome(PlanOutcome(job_id, task, PLANNING, detail))
+        self._worker.submit(PlanningJob(job_id, task, start), self._timeout_s)
 
     def _on_outcome(self, outcome: PlanOutcome) -> None:
         # Runs in a worker reader thread (rclpy publishers are thread-safe). The worker gives each
@@ -171,6 +205,21 @@ class PlannerNode(Node):
         """Kill the planning worker processes with the node."""
         self._worker.close()
         super().destroy_node()
+
+
+def replan_start_from_boundary(boundary: StepBoundary) -> ReplanStart:
+    """ReplanStart of a StepBoundary message: p_0 on the CoM line beside the foot that touches down."""
+    from ltl_locomotion.plan_conversion import start_contact_xy
+
+    stance = boundary.stance_position
+    return ReplanStart(
+        position_xy=start_contact_xy((stance.x, stance.y), boundary.heading_rad, boundary.stance_foot),
+        heading_rad=float(boundary.heading_rad),
+        com_height_m=float(boundary.com_height_m),
+        com_speed_mps=float(boundary.com_speed_mps),
+        first_foot=int(boundary.stance_foot),
+        touchdown_index=int(boundary.touchdown_index),
+    )
 
 
 def main(args=None) -> int:

@@ -24,9 +24,9 @@ import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from ltl_planner.plan_outcome import FAILED, PREEMPTED, PlanOutcome
+from ltl_planner.plan_outcome import FAILED, PREEMPTED, SUCCEEDED, PlanOutcome, with_first_foot
 
 _LENGTH = struct.Struct("<Q")
 
@@ -42,6 +42,36 @@ class PlanningJob:
 
     job_id: int
     task: str
+    start: "ReplanStart | None" = None
+
+
+@dataclass(frozen=True)
+class ReplanStart:
+    """Plan from here instead of the environment's start pose: a step boundary of the walk in
+    progress (controller_node's /controller/step_boundary, docs/preemption.md).
+
+    Attributes:
+        position_xy: the planner's contact point p_0 (x, y) on the CoM line [m].
+        heading_rad: heading psi_0 [rad].
+        com_height_m: CoM height above p_0 [m].
+        com_speed_mps: CoM speed along the heading over p_0 [m/s].
+        first_foot: the foot of p_0 (plan_outcome.LEFT or RIGHT); the plan's feet are relabelled to it.
+        touchdown_index: the boundary's touchdown number in the walk [-] (for the status text).
+    """
+
+    position_xy: tuple
+    heading_rad: float
+    com_height_m: float
+    com_speed_mps: float
+    first_foot: int
+    touchdown_index: int
+
+    def start_pose(self):
+        """The environment StartPose of this start."""
+        from ltl_planner.environment.environment import StartPose
+
+        return StartPose(tuple(self.position_xy), float(self.heading_rad), float(self.com_height_m),
+                         float(self.com_speed_mps))
 
 
 @dataclass(frozen=True)
@@ -371,6 +401,7 @@ def worker_main(argv: list) -> int:
     from ltl_planner.task_solver import TaskSolver
 
     solver = TaskSolver(environment_path=environment_path, scenario=scenario, heuristic=heuristic)
+    environment = solver.environment
     while True:
         job = jobs.get()
         if job is None:
@@ -383,8 +414,15 @@ def worker_main(argv: list) -> int:
         if should_stop():
             outcome = PlanOutcome(job.job_id, job.task, PREEMPTED, "cancelled before it started")
         else:
+            # A job from a step boundary plans from there (TaskSolver plans from its environment's start).
+            solver.environment = environment if job.start is None else replace(environment, start=job.start.start_pose())
             try:
                 outcome = solver.solve(job.job_id, job.task, should_stop=should_stop)
+                if job.start is not None and outcome.state == SUCCEEDED:
+                    outcome = replace(
+                        with_first_foot(outcome, job.start.first_foot),
+                        detail=f"{outcome.detail}, from step boundary {job.start.touchdown_index} of the walk",
+                    )
             except MemoryError:
                 outcome = PlanOutcome(
                     job.job_id, job.task, FAILED,

@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ControllerDiagnostics.msg"
   "msg/TaskProgress.msg"
   "msg/SimDiagnostics.msg"
+  "msg/StepBoundary.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -8,6 +8,15 @@ The plan comes from /plan/footsteps + /plan/com_trajectory (latched); the contro
 tick before it has one, so the simulator holds the robot at its reset until then (simulation
 time does not advance), and it starts walking from its stop state.
 
+Preemption mid-walk (docs/preemption.md): the node publishes, latched on /controller/step_boundary
+(ltl_locomotion_msgs/StepBoundary), where the robot will stand at the first touchdown at least
+``replan_lead_s`` of simulation time ahead, each time that boundary changes: a new touchdown, or
+its predicted footholds moved by more than BOUNDARY_REPUBLISH_M (the swing target follows the
+step-to-step law until it freezes). A plan whose p_0 foot
+is at one of the boundaries it published (the planner plans a task received mid-walk from the latest
+one) is walked from that touchdown on, without stopping (WalkingController.replace_plan); a plan
+that arrives after its boundary has passed is not walked, and the node says so.
+
 A WaitSet + take loop (ltl_locomotion.take_loop_node) is the only reader: at 1 kHz the
 executor's per-message overhead would eat the tick.
 """
@@ -25,7 +34,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
 from ltl_locomotion.take_loop_node import TakeLoop
-from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan, SimDiagnostics
+from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan, SimDiagnostics, StepBoundary
 
 LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -33,6 +42,13 @@ WAIT_TIMEOUT_S = 0.1
 FEET = ("left_foot", "right_foot")
 # A later plan is walked only if its initial contacts are this close to the feet [m].
 PLAN_START_TOLERANCE_M = 0.15
+# A plan starts at a published step boundary when its p_0 foot is this close to the boundary's
+# foothold; the planner copies the boundary, so it matches to rounding [m].
+BOUNDARY_MATCH_TOLERANCE_M = 1e-3
+# Touchdowns whose published boundaries are remembered for matching plans to (the latest ones) [-].
+BOUNDARIES_KEPT = 8
+# A boundary is published again when its predicted footholds moved this much [m].
+BOUNDARY_REPUBLISH_M = 0.01
 # A foot touches the ground when its contact wrench carries more than this normal force [N].
 CONTACT_FORCE_THRESHOLD_N = 1e-6
 
@@ -97,6 +113,10 @@ class ControllerNode(Node):
         declare(self, "diagnostics_stride", 1, "every n-th tick, n >= 1", rule=lambda value: value >= 1,
                 rule_text=">= 1")
         declare(self, "environment", "env1", "a name in config/environments or a YAML path")
+        self._replan_lead_s = float(declare(
+            self, "replan_lead_s", 0.15, "simulation seconds such as 0.15", rule=lambda value: value >= 0.0,
+            rule_text=">= 0",
+        ))
         self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
         self._controller = controller_factory()
         from ltl_locomotion.config_paths import resolve_environment
@@ -106,6 +126,7 @@ class ControllerNode(Node):
         self._environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
         self._effort_publisher = self.create_publisher(JointState, "/controller/effort", LOCKSTEP_QOS)
         self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics", LOCKSTEP_QOS)
+        self._boundary_publisher = self.create_publisher(StepBoundary, "/controller/step_boundary", LATCHED_QOS)
         noop = lambda _message: None  # noqa: E731 (the take loop reads; no callback ever runs)
         self._joint_subscription = self.create_subscription(JointState, "/joint_states", noop, LOCKSTEP_QOS)
         self._odom_subscription = self.create_subscription(Odometry, "/sim/odom", noop, LOCKSTEP_QOS)
@@ -125,8 +146,14 @@ class ControllerNode(Node):
         self._latest = {}
         self._footsteps_message = None
         self._com_message = None
-        self._pending_plan = None
+        self._pending_messages = None
         self._has_plan = False
+        self._walking_task = ""
+        # touchdown_index -> the qp_controller StepBoundary versions published for it (the latest touchdowns).
+        self._boundaries = {}
+        self._published_boundary = None
+        self._switches_logged = 0
+        self._replacement_task = ""
         self._last_answered_ns = -1
         self._ticks_answered = 0
         self._effort_message = JointState()
@@ -148,19 +175,121 @@ class ControllerNode(Node):
                 self._latest[subscription] = message
 
     def _try_plan(self) -> None:
-        from ltl_locomotion.plan_conversion import PlanConversionError, walking_plan_from_messages
-
         footsteps, com = self._footsteps_message, self._com_message
         if footsteps is None or com is None or footsteps.header.stamp != com.header.stamp:
             return
+        # Converted at the next tick: whether it is a first plan or a replacement depends on the walk.
+        self._pending_messages = (footsteps, com)
+        self._footsteps_message = self._com_message = None
+
+    def _take_plan(self, observation) -> None:
+        """The plan received since the last tick: the first plan, a replacement from a published step
+        boundary, or a new walk once the last one is done (module docstring)."""
+        from ltl_locomotion.plan_conversion import (
+            PlanConversionError,
+            initial_stance_position,
+            replacement_plan_from_messages,
+            walking_plan_from_messages,
+        )
+        from qp_controller.exceptions import PlanError
+
+        footsteps, com = self._pending_messages
+        self._pending_messages = None
+        terrain = self._environment.terrain.height_scalar
+        log = self.get_logger()
         try:
-            self._pending_plan = walking_plan_from_messages(
-                footsteps, com, terrain_height_m=self._environment.terrain.height_scalar
-            )
+            boundary = self._matching_boundary(*initial_stance_position(footsteps)) if self._has_plan else None
+            if boundary is not None:
+                plan = replacement_plan_from_messages(footsteps, com, boundary.other_position_in_world,
+                                                      terrain_height_m=terrain)
+            else:
+                plan = walking_plan_from_messages(footsteps, com, terrain_height_m=terrain)
         except PlanConversionError as error:
-            self.get_logger().error(f"ignoring the plan for {footsteps.task!r}: {error}")
+            log.error(f"ignoring the plan for {footsteps.task!r}: {error}")
             return
-        self.get_logger().info(f"plan for {footsteps.task!r}: {self._pending_plan.step_count} steps")
+        if boundary is not None:
+            done = self._controller.touchdown_count
+            if boundary.touchdown_index <= done:
+                log.error(
+                    f"not walking the plan for {footsteps.task!r}: it starts at step boundary {boundary.touchdown_index} "
+                    f"(expected at t = {boundary.time_s:.3f} s) but touchdown {done} is past, at t = "
+                    f"{observation.time_s:.3f} s; planning took longer than replan_lead_s = {self._replan_lead_s} s "
+                    "of simulation time: raise replan_lead_s"
+                )
+                return
+            try:
+                self._controller.replace_plan(plan, touchdown_index=boundary.touchdown_index)
+            except PlanError as error:
+                log.error(f"not walking the plan for {footsteps.task!r}: {error}")
+                return
+            self._replacement_task = footsteps.task
+            log.info(
+                f"plan for {footsteps.task!r}: {plan.step_count} steps, taking over at step boundary "
+                f"{boundary.touchdown_index} (touchdown of {boundary.foot} expected at t = {boundary.time_s:.3f} s; "
+                f"received at t = {observation.time_s:.3f} s)"
+            )
+            return
+        log.info(f"plan for {footsteps.task!r}: {plan.step_count} steps")
+        if self._has_plan and self._controller.phase not in ("stop", "done"):
+            log.error(
+                f"not walking the plan for {footsteps.task!r}: the robot is walking and the plan's p_0 is at none "
+                "of the step boundaries this controller published on /controller/step_boundary (the planner "
+                "planned it from the environment's start pose)"
+            )
+            return
+        # A plan starts from the stop state; once a walk is done a new one is walked only if it starts
+        # where the robot stands (the robot is never moved).
+        mismatch_m = self._start_mismatch_m(plan)
+        if mismatch_m <= PLAN_START_TOLERANCE_M:
+            self._controller.reset(plan, observation)
+            self._has_plan = True
+            self._walking_task = footsteps.task
+            self._boundaries.clear()
+            self._published_boundary = None
+            self._switches_logged = 0
+        else:
+            log.error(
+                f"not walking the new plan: its initial contacts are {mismatch_m:.2f} m from the feet's last "
+                f"touchdowns (tolerance {PLAN_START_TOLERANCE_M} m); a plan from the environment's start pose "
+                "is walked only from there"
+            )
+
+    def _matching_boundary(self, foot: str, position_in_world):
+        """The latest published step boundary whose foot and foothold are the plan's p_0, or None."""
+        for index in sorted(self._boundaries, reverse=True):
+            for boundary in reversed(self._boundaries[index]):
+                distance_m = float(np.linalg.norm(boundary.position_in_world[:2] - np.asarray(position_in_world[:2])))
+                if boundary.foot == foot and distance_m <= BOUNDARY_MATCH_TOLERANCE_M:
+                    return boundary
+        return None
+
+    def _publish_step_boundary(self, observation, header) -> None:
+        """Publish the first touchdown at least replan_lead_s ahead when it changed (module docstring)."""
+        boundary = self._controller.step_boundary_ahead(observation.time_s, self._replan_lead_s)
+        if boundary is None:
+            return
+        last = self._published_boundary
+        if (last is not None and last.touchdown_index == boundary.touchdown_index
+                and np.linalg.norm(last.position_in_world - boundary.position_in_world) < BOUNDARY_REPUBLISH_M
+                and np.linalg.norm(last.other_position_in_world - boundary.other_position_in_world) < BOUNDARY_REPUBLISH_M):
+            return
+        self._published_boundary = boundary
+        self._boundaries.setdefault(boundary.touchdown_index, []).append(boundary)
+        for index in sorted(self._boundaries)[:-BOUNDARIES_KEPT]:
+            del self._boundaries[index]
+        self._boundary_publisher.publish(_boundary_message(boundary, self._walking_task, header))
+
+    def _log_switches(self) -> None:
+        switches = self._controller.switches
+        for switch in switches[self._switches_logged:]:
+            self._walking_task = self._replacement_task
+            self.get_logger().info(
+                f"switched to the plan for {self._replacement_task!r} at touchdown {switch.first_new_touchdown_index} "
+                f"(t = {switch.time_s:.3f} s) after {switch.old_plan_steps_completed} steps of the old plan; its "
+                f"initial contacts are {switch.stance_offset_m:.3f} m (stance foot) and {switch.other_offset_m:.3f} m "
+                "(other foot) from the measured feet"
+            )
+        self._switches_logged = len(switches)
 
     def _tick_ready(self):
         """The tick's messages when all four carry the same, new stamp; else None."""
@@ -193,23 +322,14 @@ class ControllerNode(Node):
         observation = observation_from_messages(
             joint_state, odometry, contacts, (com.point.x, com.point.y, com.point.z)
         )
-        if self._pending_plan is not None and (not self._has_plan or self._controller.phase in ("stop", "done")):
-            # A plan starts from the stop state; a plan arriving mid-walk waits for the end of the walk,
-            # and is walked only if it starts where the robot stands (the robot is never moved).
-            mismatch_m = self._start_mismatch_m(self._pending_plan)
-            if mismatch_m <= PLAN_START_TOLERANCE_M:
-                self._controller.reset(self._pending_plan, observation)
-                self._has_plan = True
-            else:
-                self.get_logger().error(
-                    f"not walking the new plan: its initial contacts are {mismatch_m:.2f} m from the feet's last "
-                    f"touchdowns (tolerance {PLAN_START_TOLERANCE_M} m); the planner plans from the environment's "
-                    "start pose, so a new task is walked only from there"
-                )
-            self._pending_plan = None
+        if self._pending_messages is not None:
+            self._take_plan(observation)
         if not self._has_plan:
             return
         torques, diagnostics = self._controller.compute(observation)
+        if len(self._controller.switches) > self._switches_logged:
+            self._log_switches()
+        self._publish_step_boundary(observation, joint_state.header)
         effort = self._effort_message
         effort.header = joint_state.header
         effort.name = list(torques)
@@ -235,6 +355,32 @@ def _vector3(values):
 
     x, y, z = (float(v) for v in values)
     return Vector3(x=x, y=y, z=z)
+
+
+def _point(values):
+    from geometry_msgs.msg import Point
+
+    x, y, z = (float(v) for v in values)
+    return Point(x=x, y=y, z=z)
+
+
+def _boundary_message(boundary, task: str, header) -> StepBoundary:
+    """StepBoundary message of a qp_controller StepBoundary (sphere centres -> ground contact points)."""
+    from ltl_locomotion.plan_conversion import FOOT_RADIUS_M, LEFT, RIGHT
+
+    down = np.array([0.0, 0.0, FOOT_RADIUS_M])
+    return StepBoundary(
+        header=Header(stamp=header.stamp, frame_id="world"),
+        task=task,
+        touchdown_index=int(boundary.touchdown_index),
+        touchdown_time_s=float(boundary.time_s),
+        stance_foot=LEFT if boundary.foot == FEET[0] else RIGHT,
+        stance_position=_point(boundary.position_in_world - down),
+        other_position=_point(boundary.other_position_in_world - down),
+        heading_rad=float(boundary.heading_rad),
+        com_height_m=float(boundary.com_height_m),
+        com_speed_mps=float(boundary.com_speed_mps),
+    )
 
 
 def _diagnostics_message(diagnostics, header) -> ControllerDiagnostics:

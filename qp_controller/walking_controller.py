@@ -11,6 +11,11 @@ point r (the stance foot, or in double support a point on the segment between th
 by DCM feedback); the height follows the plan's CoM height above the stance foot with PD
 feedback. Balance comes from the foot placement law in qp_controller.foot_placement.
 
+Plan replacement: ``replace_plan(plan)`` queues a plan that takes over at a step boundary (the
+next touchdown of its stance foot); ``step_boundary_ahead`` predicts where the robot will stand at
+an upcoming touchdown, the start a planner needs for such a plan (qp_controller.plan_replacement,
+docs/preemption.md).
+
 Safe command (sent in the stop state and whenever the QP has no usable solution): joint PD to
 the posture held when the safe command began (Kp = 150 N m/rad, Kd = 8 N m s/rad), clipped to
 the torque limits; zero torque when the measured state is not finite. Never NaN.
@@ -25,7 +30,7 @@ import pinocchio as pin
 from qp_controller import diagnostics as diag
 from qp_controller.build import build_qp
 from qp_controller.diagnostics import ControllerDiagnostics
-from qp_controller.exceptions import StateError
+from qp_controller.exceptions import PlanError, StateError
 from qp_controller.foot_placement import (
     GRAVITY_M_S2,
     PlacementLimits,
@@ -40,9 +45,12 @@ from qp_controller.foot_placement import (
 )
 from qp_controller.model_terms import ModelTerms, compute_model_terms, state_from_observation
 from qp_controller.plan import FEET, Footstep, WalkingPlan
+from qp_controller.plan_replacement import PlanSwitch, StepBoundary
 from qp_controller.references import QpWeights, TaskReferences
 from qp_controller.robot_model import RobotModel
 from qp_controller.solve import ProxQpSolver, SolverSettings, solve_qp
+
+_WALKING_PHASES = (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT)
 from qp_controller.swing_trajectory import swing_sample_timed
 from sim_bridge.observation import Observation
 
@@ -149,12 +157,19 @@ def _closest_on_segment(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.n
 class WalkingController:
     """Tracks a WalkingPlan with the QP of eq. (15); see the module docstring."""
 
-    def __init__(self, robot: RobotModel, config: ControllerConfig = ControllerConfig()) -> None:
+    def __init__(self, robot: RobotModel, config: ControllerConfig = ControllerConfig(), solver=None) -> None:
+        """``solver``: what solve_qp solves with (``solve(problem)``, ``reset()``, ``settings``, like
+        qp_controller.solve.ProxQpSolver); None builds a ProxQpSolver with ``config.solver``. Tests
+        pass a fault-injecting wrapper here (qp_controller.fault_injection)."""
         self.robot = robot
         self.config = config
         self._data = robot.model.createData()
         self._momentum_data = robot.model.createData()
-        self._solver = ProxQpSolver(config.solver)
+        self._solver = ProxQpSolver(config.solver) if solver is None else solver
+        self._pending_plan: WalkingPlan | None = None
+        self._pending_touchdown_index: int | None = None
+        self._switch_time_s: float | None = None
+        self._switches: list[PlanSwitch] = []
         self._plan: WalkingPlan | None = None
         self._phase = diag.PHASE_STOP
         self._stop_remaining = config.stop_ticks
@@ -196,9 +211,12 @@ class WalkingController:
         steps, then a capture): a point-footed biped cannot stand still, so stepping is how it
         stays up once the plan is done. ``phase`` reports "done" from the last planned touchdown.
         """
-        self._planned_footsteps = len(plan.footsteps)
-        plan = _with_balance_steps(plan, self.config.balance_steps, self.config.balance_step_duration_s)
-        self._plan = plan
+        self._load_plan(plan)
+        plan = self._plan
+        self._pending_plan = None
+        self._pending_touchdown_index = None
+        self._switch_time_s = None
+        self._switches = []
         self._phase = diag.PHASE_STOP
         self._stop_remaining = self.config.stop_ticks
         self._safe_count = 0
@@ -220,6 +238,19 @@ class WalkingController:
         self._dcm_now = np.zeros(2)
         self._com_now = np.zeros(3)
         steps = plan.footsteps
+        self._stance_foot = steps[1].foot
+        self._stance_position = np.array(steps[1].position_in_world, dtype=float)
+        self._other_position = np.array(steps[0].position_in_world, dtype=float)
+        self._swing_start = self._other_position.copy()
+        self._swing_target = self._other_position.copy()
+        self._com_height_start = float(observation.com_position_in_world[2] - self._stance_position[2])
+
+    def _load_plan(self, plan: WalkingPlan) -> None:
+        """Walk ``plan`` (with its balance steps) from now on: plan, LIP constant, nominal DCMs."""
+        self._planned_footsteps = len(plan.footsteps)
+        plan = _with_balance_steps(plan, self.config.balance_steps, self.config.balance_step_duration_s)
+        self._plan = plan
+        steps = plan.footsteps
         self._w = omega(plan.com_height_m)
         xy = np.array([s.position_in_world[:2] for s in steps])
         durations = np.array(
@@ -231,12 +262,126 @@ class WalkingController:
             xy = np.vstack([xy, 2 * xy[-1] - xy[-3]])
             durations = np.append(durations, durations[-2])
         self._nominal_dcm = nominal_step_dcms(xy, durations, plan.com_height_m)
-        self._stance_foot = steps[1].foot
-        self._stance_position = np.array(steps[1].position_in_world, dtype=float)
-        self._other_position = np.array(steps[0].position_in_world, dtype=float)
-        self._swing_start = self._other_position.copy()
-        self._swing_target = self._other_position.copy()
-        self._com_height_start = float(observation.com_position_in_world[2] - self._stance_position[2])
+
+    # ------------------------------------------------------------------ plan replacement
+    def replace_plan(self, plan: WalkingPlan, touchdown_index: int | None = None) -> None:
+        """Walk ``plan`` from a step boundary (qp_controller.plan_replacement): the next touchdown
+        of ``plan.footsteps[1].foot``, or the touchdown numbered ``touchdown_index`` (as in
+        StepBoundary.touchdown_index) when given. A plan queued earlier and not yet switched to is
+        dropped.
+
+        Raises:
+            PlanError: no plan loaded yet (give the first one to reset()), or ``touchdown_index``
+                has passed, is not a touchdown of ``plan.footsteps[1].foot``, or is not one after
+                which the current plan is still walking.
+        """
+        if self._plan is None:
+            raise PlanError("replace_plan() before reset(); give the first plan to reset()")
+        if touchdown_index is not None:
+            done = len(self._touchdowns)
+            if touchdown_index <= done:
+                raise PlanError(
+                    f"touchdown_index = {touchdown_index} has passed ({done} touchdowns so far); "
+                    "plan from a later step boundary"
+                )
+            k = self._step_index + touchdown_index - done - 1
+            steps = self._plan.footsteps
+            if k >= len(steps) - 1:
+                raise PlanError(
+                    f"touchdown_index = {touchdown_index} is past the last step after which the current plan "
+                    f"still walks (touchdown {done + len(steps) - 1 - self._step_index}); plan from an earlier boundary"
+                )
+            if steps[k].foot != plan.footsteps[1].foot:
+                raise PlanError(
+                    f"touchdown {touchdown_index} is of {steps[k].foot} but the new plan stands on "
+                    f"footsteps[1].foot = {plan.footsteps[1].foot!r}; the stance foot must be the one that touches down"
+                )
+        self._pending_plan = plan
+        self._pending_touchdown_index = touchdown_index
+
+    @property
+    def pending_plan(self) -> WalkingPlan | None:
+        """The plan waiting for its step boundary (None when none is queued)."""
+        return self._pending_plan
+
+    @property
+    def switches(self) -> list[PlanSwitch]:
+        """The plan switches since reset, oldest first."""
+        return list(self._switches)
+
+    @property
+    def touchdown_count(self) -> int:
+        """Touchdowns since reset [-] (StepBoundary.touchdown_index of the last one)."""
+        return len(self._touchdowns) if self._plan is not None else 0
+
+    def step_boundary_ahead(self, time_s: float, lead_s: float = 0.0) -> StepBoundary | None:
+        """The first upcoming touchdown expected at or after simulator time ``time_s + lead_s``
+        after which the current plan is still walking (so a plan can take over there), or None
+        (no plan, stop state after stop(), fallen, or no such touchdown left)."""
+        if self._plan is None or self._phase in (diag.PHASE_FALLEN, diag.PHASE_DONE):
+            return None
+        if self._phase == diag.PHASE_STOP and self._stop_remaining < 0:
+            return None
+        steps = self._plan.footsteps
+        k = self._step_index
+        if self._phase in _WALKING_PHASES or (self._phase == diag.PHASE_DOUBLE_SUPPORT and k > 2):
+            next_time_s = self._step_start_s + self._step_duration()
+            landing = self._swing_target.copy() if self._phase in _WALKING_PHASES else None
+        else:
+            next_time_s = steps[k].touchdown_time_s
+            landing = None
+        other = self._stance_position.copy()
+        for j in range(len(steps) - 1 - k):
+            index = k + j
+            time_of_touchdown_s = self._plan_start_s + next_time_s + steps[index].touchdown_time_s - steps[k].touchdown_time_s
+            position = landing if (j == 0 and landing is not None) else np.array(steps[index].position_in_world, dtype=float)
+            if time_of_touchdown_s >= time_s + lead_s:
+                return self._boundary(index, len(self._touchdowns) + j + 1, time_of_touchdown_s, position, other)
+            other = position
+        return None
+
+    def _boundary(self, index: int, touchdown_index: int, time_s: float, position, other) -> StepBoundary:
+        plan = self._plan
+        steps = plan.footsteps
+        step = steps[index]
+        # Mid-stance on the new stance foot (the LIP apex over it), in the plan's clock.
+        mid_s = 0.5 * (step.touchdown_time_s + steps[index + 1].touchdown_time_s)
+        _, velocity = plan.com_reference_at(mid_s)
+        forward = np.array([np.cos(step.heading_rad), np.sin(step.heading_rad)])
+        return StepBoundary(
+            touchdown_index=touchdown_index, time_s=float(time_s), foot=step.foot,
+            position_in_world=np.asarray(position, dtype=float), other_position_in_world=np.asarray(other, dtype=float),
+            heading_rad=float(step.heading_rad), com_height_m=float(plan.com_height_m),
+            com_speed_mps=float(forward @ velocity[:2]),
+        )
+
+    def _queue_switch_if_due(self, landed_foot: str, t: float) -> None:
+        """At a touchdown while walking: switch to the pending plan on the next tick if this is its boundary."""
+        pending = self._pending_plan
+        if pending is None or self._phase not in _WALKING_PHASES:
+            return
+        if self._pending_touchdown_index is None:
+            due = pending.footsteps[1].foot == landed_foot
+        else:
+            due = self._pending_touchdown_index == len(self._touchdowns)
+        if due:
+            self._switch_time_s = t + self._plan_start_s  # simulator time of this touchdown
+
+    def _switch(self, touchdown_time_s: float) -> None:
+        plan = self._pending_plan
+        self._pending_plan = None
+        self._pending_touchdown_index = None
+        stance_offset_m = float(np.linalg.norm(self._stance_position - plan.footsteps[1].position_in_world))
+        other_offset_m = float(np.linalg.norm(self._other_position - plan.footsteps[0].position_in_world))
+        self._switches.append(PlanSwitch(touchdown_time_s, self.steps_completed, len(self._touchdowns),
+                                         stance_offset_m, other_offset_m))
+        self._load_plan(plan)
+        t_new = plan.footsteps[1].touchdown_time_s
+        self._plan_start_s = touchdown_time_s - t_new
+        self._steps_completed = 0
+        self._step_index = 2
+        self._last_prediction = None
+        self._begin_single_support(t_new)
 
     def stop(self) -> None:
         """Enter the stop state (safe command) from any state; leave it only through reset()."""
@@ -265,6 +410,10 @@ class WalkingController:
         start = time.perf_counter()
         if self._plan is None:
             raise StateError("plan", None)
+        if self._switch_time_s is not None:
+            # The pending plan's touchdown was on the previous tick: no tick mixes the two plans' clocks.
+            self._switch(self._switch_time_s)
+            self._switch_time_s = None
         if self._phase in (diag.PHASE_STOP, diag.PHASE_FALLEN):
             if self._phase == diag.PHASE_STOP and self._stop_remaining > 0:
                 self._stop_remaining -= 1
@@ -636,3 +785,4 @@ class WalkingController:
             self._duration_override = None
             return
         self._begin_single_support(t)
+        self._queue_switch_if_due(swing_foot, t)

@@ -80,3 +80,26 @@ def test_syntax_errors_and_unknown_propositions_are_rejected_in_the_worker(worke
     assert unknown.state == "rejected"
     assert "unknown propositions purple" in unknown.detail
     assert "defines blue, obs, red, yellow" in unknown.detail
+
+
+def test_a_job_from_a_step_boundary_plans_from_there_on_its_foot():
+    from ltl_planner.planning_worker import ReplanStart
+
+    outcomes = _Outcomes()
+    planning = PlanningWorker(WorkerConfig(str(ENVIRONMENTS / "test_small.yaml"), "scn1", "levelset", 4096), outcomes)
+    try:
+        start = ReplanStart((1.6, 1.4), 0.0, 0.65, 0.55, first_foot=1, touchdown_index=4)
+        planning.submit(PlanningJob(1, "F G yellow & G !obs", start), timeout_s=60)
+        from_boundary = outcomes.wait_for(1, timeout_s=60)
+        # The next job without a start plans from the environment's start pose again.
+        planning.submit(PlanningJob(2, "F G yellow & G !obs"), timeout_s=60)
+        from_start = outcomes.wait_for(2, timeout_s=60)
+    finally:
+        planning.close()
+    assert from_boundary.state == "succeeded", from_boundary.detail
+    assert from_boundary.detail.endswith(", from step boundary 4 of the walk"), from_boundary.detail
+    assert from_boundary.steps[0].position_in_world[:2] == (1.6, 1.4)
+    assert [step.foot for step in from_boundary.steps[:3]] == [1, 0, 1]
+    assert from_start.steps[0].position_in_world[:2] == (0.5, 1.5)
+    assert from_start.steps[0].foot == 0
+    assert "step boundary" not in from_start.detail

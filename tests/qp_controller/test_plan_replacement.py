@@ -10,8 +10,8 @@ from ltl_locomotion.walk import flat_scenario
 from qp_controller.exceptions import PlanError
 from qp_controller.lip_plan_from_stance import lip_plan_from_stance
 from qp_controller.plan import FEET, Footstep
-from qp_controller.plan_replacement import ReplanningWalkingController
 from qp_controller.robot_model import load_robot_model
+from qp_controller.walking_controller import WalkingController
 
 
 def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown():
@@ -19,10 +19,12 @@ def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown():
     # Queued after 3 steps (footsteps 2-4 down, the left foot swinging to footsteps[5]): the new
     # plan starts standing on footsteps[5] and turns 0.3 rad on its second step.
     new = lip_plan_from_stance(old.footsteps[4], old.footsteps[5], [0.3, 0.3, 0.3, 0.15], [0.0, 0.3, 0.0, 0.0])
-    controller = ReplanningWalkingController(load_robot_model())
+    controller = WalkingController(load_robot_model())
+    boundaries = []
 
     def on_tick(ctrl, observation, diagnostics):
         if ctrl.pending_plan is None and not ctrl.switches and ctrl.steps_completed == 3:
+            boundaries.append(ctrl.step_boundary_ahead(observation.time_s))
             ctrl.replace_plan(new)
 
     result = run_disturbed(controller=controller, end_time_s=4.0, on_tick=on_tick)
@@ -31,6 +33,14 @@ def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown():
     assert len(controller.switches) == 1
     switch = controller.switches[0]
     assert switch.old_plan_steps_completed == 4  # at the very next touchdown
+    # The boundary predicted when the plan was queued is the touchdown it switched at.
+    boundary = boundaries[0]
+    assert boundary.touchdown_index == switch.first_new_touchdown_index == 4
+    assert boundary.foot == new.footsteps[1].foot == FEET[0]
+    assert abs(boundary.time_s - switch.time_s) < 0.1, (boundary.time_s, switch.time_s)
+    landed_at_switch = controller.touchdown_positions_in_world[switch.first_new_touchdown_index - 1]
+    assert np.linalg.norm(boundary.position_in_world[:2] - landed_at_switch[:2]) < 0.05
+    assert switch.stance_offset_m == pytest.approx(np.linalg.norm(landed_at_switch - new.footsteps[1].position_in_world))
     assert controller.steps_completed == new.step_count
     landed = controller.touchdown_positions_in_world[switch.first_new_touchdown_index:]
     planned_new = [f.position_in_world for f in new.footsteps[2:]]
@@ -59,3 +69,83 @@ def test_lip_plan_from_right_stance_is_mirrored_onto_the_given_feet():
     heading = np.array([np.cos(0.5), np.sin(0.5)])
     left = np.array([-np.sin(0.5), np.cos(0.5)])
     np.testing.assert_allclose([step @ heading, step @ left], [0.3, 0.2], atol=1e-9)
+
+
+class _Standing:
+    """The two fields reset() reads from an observation (no simulator needed for the bookkeeping)."""
+
+    time_s = 1.0
+    com_position_in_world = np.array([0.0, 0.0, 0.66])
+
+
+def _controller_on(plan):
+    controller = WalkingController(load_robot_model())
+    controller.reset(plan, _Standing())
+    return controller
+
+
+def test_step_boundaries_ahead_follow_the_plan_from_the_stop_state():
+    plan = flat_scenario().plan
+    controller = _controller_on(plan)
+    start_s = _Standing.time_s + controller.config.stop_ticks * controller.config.time_step_s
+    first = controller.step_boundary_ahead(_Standing.time_s)
+    assert first.touchdown_index == 1 and first.foot == plan.footsteps[2].foot
+    assert first.time_s == pytest.approx(start_s + plan.footsteps[2].touchdown_time_s)
+    np.testing.assert_allclose(first.position_in_world, plan.footsteps[2].position_in_world)
+    np.testing.assert_allclose(first.other_position_in_world, plan.footsteps[1].position_in_world)
+    # A lead past the first touchdown gives the next one, standing beside the first one's foothold.
+    lead_s = plan.footsteps[2].touchdown_time_s + 0.5 * (plan.footsteps[3].touchdown_time_s - plan.footsteps[2].touchdown_time_s)
+    second = controller.step_boundary_ahead(start_s, lead_s)
+    assert second.touchdown_index == 2 and second.foot == plan.footsteps[3].foot
+    np.testing.assert_allclose(second.other_position_in_world, plan.footsteps[2].position_in_world)
+    assert second.heading_rad == plan.footsteps[3].heading_rad
+    assert second.com_height_m == plan.com_height_m
+    assert 0.0 < second.com_speed_mps < 1.0, second.com_speed_mps
+    # No boundary past the balance steps' last touchdown after which the walk goes on.
+    assert controller.step_boundary_ahead(start_s, 1e3) is None
+
+
+def test_step_boundary_needs_a_plan_and_a_walking_controller():
+    controller = WalkingController(load_robot_model())
+    assert controller.step_boundary_ahead(0.0) is None
+    assert controller.touchdown_count == 0
+    controller.reset(flat_scenario().plan, _Standing())
+    controller.mark_fallen()
+    assert controller.step_boundary_ahead(0.0) is None
+
+
+def test_replace_plan_before_reset_is_refused():
+    with pytest.raises(PlanError, match=r"replace_plan\(\) before reset\(\); give the first plan to reset\(\)"):
+        WalkingController(load_robot_model()).replace_plan(flat_scenario().plan)
+
+
+def test_replace_plan_at_a_touchdown_checks_the_touchdown():
+    plan = flat_scenario().plan
+    controller = _controller_on(plan)
+    new = lip_plan_from_stance(plan.footsteps[2], plan.footsteps[3], [0.3, 0.3], [0.0, 0.0])
+    with pytest.raises(PlanError, match="touchdown_index = 0 has passed"):
+        controller.replace_plan(new, touchdown_index=0)
+    with pytest.raises(PlanError, match=rf"touchdown 1 is of {plan.footsteps[2].foot} but the new plan stands on "
+                                        rf"footsteps\[1\].foot = '{plan.footsteps[3].foot}'"):
+        controller.replace_plan(new, touchdown_index=1)
+    with pytest.raises(PlanError, match="touchdown_index = 1000 is past the last step"):
+        controller.replace_plan(new, touchdown_index=1000)
+    assert controller.pending_plan is None
+    controller.replace_plan(new, touchdown_index=2)
+    assert controller.pending_plan is new
+
+
+def test_a_solver_passed_to_the_controller_is_the_one_it_solves_with():
+    from qp_controller.fault_injection import FaultInjectingSolver, FaultWindow
+    from qp_controller.solve import ProxQpSolver
+    from qp_controller.walking_controller import ControllerConfig
+
+    config = ControllerConfig()
+    solver = FaultInjectingSolver(ProxQpSolver(config.solver), FaultWindow("nan", first_call=5, call_count=3))
+    controller = WalkingController(load_robot_model(), config, solver=solver)
+    result = run_disturbed(controller=controller, end_time_s=0.1)
+    # One solve per tick after the stop state (about 0.1 s of ticks).
+    assert 80 <= solver.calls <= 100, solver.calls
+    assert solver.statuses[5:8] == ["not_finite_problem"] * 3, solver.statuses[:10]
+    assert solver.statuses[:5] == ["solved"] * 5 and solver.statuses[8] == "solved", solver.statuses[:10]
+    assert result.status_counts.get("not_finite_problem") == 3, result.status_counts
