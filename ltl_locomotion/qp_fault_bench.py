@@ -1,12 +1,15 @@
 """``python -m ltl_locomotion.qp_fault_bench``: longest QP-fault window survived while walking (issue 7).
 
-Walking flat10, the QP fails (qp_controller.fault_injection: "nan" = NaN problem -> "not_finite",
-"infeasible" = contradictory bounds -> "max_iterations") for a window of consecutive 1 ms ticks
-starting at one of several gait phases (solve calls 1200..1600, t = 1.21..1.61 s: one whole 0.4 s
-step); meanwhile the controller sends its safe command (joint PD to the posture held when the
+Walking flat10, the QP fails (qp_controller.fault_injection: "nan" = NaN problem ->
+"not_finite_problem", "infeasible" = contradictory bounds -> "infeasible_bounds", both found by the
+adapter's pre-check without calling ProxQP; "crossed_bounds" and "infeasible_combination" -> see
+that module) for a window of consecutive 1 ms ticks starting at one of several gait phases
+(solve calls 1200..1600, t = 1.21..1.61 s: one whole 0.4 s step); meanwhile the controller sends its safe command (joint PD to the posture held when the
 fault began). Per start the window climbs a ladder until the first fall; a window counts as
 survived when no fall is detected up to 1.5 s after it ends and no torque sent was NaN or beyond
 its limit. Prints per start and kind the longest window survived and, with --json, a JSON object.
+--adapter-caps solves with SolverSettings() (the adapter's iteration caps, no wall-clock guard)
+instead of ControllerConfig().solver.
 """
 
 import argparse
@@ -16,7 +19,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 from ltl_locomotion.disturbed_walk import run_disturbed
-from qp_controller.fault_injection import FaultInjectingSolver, FaultWindow
+from qp_controller.fault_injection import FAULT_KINDS, FaultInjectingSolver, FaultWindow
+from qp_controller.solve import ProxQpSolver, SolverSettings
 
 WINDOWS_TICKS = (10, 25, 50, 75, 100, 150, 200, 300)
 START_CALLS = (1200, 1300, 1400, 1500, 1600)
@@ -24,21 +28,23 @@ SURVIVAL_AFTER_S = 1.5
 
 
 class _Wrap:
-    """Picklable solver_wrapper for run_disturbed."""
+    """Picklable solver_wrapper for run_disturbed; settings: solve with these instead of the
+    controller's own solver (None: the controller's)."""
 
-    def __init__(self, window: FaultWindow) -> None:
+    def __init__(self, window: FaultWindow, settings: SolverSettings | None = None) -> None:
         self.window = window
+        self.settings = settings
 
     def __call__(self, inner):
-        return FaultInjectingSolver(inner, self.window)
+        return FaultInjectingSolver(inner if self.settings is None else ProxQpSolver(self.settings), self.window)
 
 
-def run_ladder(kind: str, first_call: int) -> list[dict]:
+def run_ladder(kind: str, first_call: int, settings: SolverSettings | None = None) -> list[dict]:
     """Climb WINDOWS_TICKS at one start until the first fall (or bad torque)."""
     runs = []
     for ticks in WINDOWS_TICKS:
         end_s = (first_call + 9 + ticks) * 1e-3 + SURVIVAL_AFTER_S
-        result = run_disturbed(solver_wrapper=_Wrap(FaultWindow(kind, first_call, ticks)), end_time_s=end_s)
+        result = run_disturbed(solver_wrapper=_Wrap(FaultWindow(kind, first_call, ticks), settings), end_time_s=end_s)
         bad_torque = result.non_finite_torque_ticks + result.over_limit_torque_ticks
         runs.append({"kind": kind, "first_call": first_call, "window_ms": ticks, "fell": result.fell,
                      "fall_detail": result.fall_detail, "bad_torque_ticks": bad_torque,
@@ -51,15 +57,19 @@ def run_ladder(kind: str, first_call: int) -> list[dict]:
 def main(argv: list[str] | None = None) -> int:
     """Console entry point; returns 0."""
     parser = argparse.ArgumentParser(prog="qp_fault_bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--kinds", nargs="+", default=["nan", "infeasible"])
+    parser.add_argument("--kinds", nargs="+", default=["nan", "infeasible"], choices=FAULT_KINDS)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--adapter-caps", action="store_true",
+                        help="solve with SolverSettings() instead of ControllerConfig().solver")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     started = time.perf_counter()
-    jobs = [(k, s) for k in args.kinds for s in START_CALLS]
+    settings = SolverSettings(wall_clock_guard_s=float("inf")) if args.adapter_caps else None
+    jobs = [(k, s, settings) for k in args.kinds for s in START_CALLS]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         results = list(pool.map(run_ladder, *zip(*jobs)))
-    summary = {"windows_ms": WINDOWS_TICKS, "start_calls": START_CALLS, "by_start": []}
+    summary = {"windows_ms": WINDOWS_TICKS, "start_calls": START_CALLS,
+               "solver_settings": "SolverSettings()" if args.adapter_caps else "ControllerConfig().solver", "by_start": []}
     for runs in results:
         survived = [r["window_ms"] for r in runs if not r["fell"] and not r["bad_torque_ticks"]]
         longest = max(survived) if survived else 0

@@ -1,13 +1,21 @@
 """Test support: a solver wrapper that makes the real ProxSuite adapter fail on purpose (issue 7).
 
 ``FaultInjectingSolver`` wraps a ProxQpSolver and, for the solve calls in a window, hands the
-*real* adapter a corrupted problem so that the failure comes out of ProxSuite and the adapter as it
-would in the field:
+*real* adapter a corrupted problem so that the failure comes out of the adapter as it would in
+the field:
 
-- "nan": H and g filled with NaN; ProxQP returns a NaN x, the adapter reports "not_finite".
-- "infeasible": contradictory bounds (two copies of one inequality row, l_2 > u_1); measured: ProxQP
-  0.8.0 does not flag this as primal infeasible with our settings (eps_primal_inf 1e-6, also 1e-4 and
-  1e-3 tried) but runs to its iteration cap, so the adapter reports "max_iterations".
+- "nan": H and g filled with NaN; the adapter's pre-check reports "not_finite_problem" without
+  calling ProxQP.
+- "infeasible": contradictory bounds (two copies of one inequality row, l_2 > u_1); the pre-check
+  finds the two parallel rows and reports "infeasible_bounds" without calling ProxQP. (Handed to
+  ProxQP 0.8.0 itself, this ran to the iteration cap: "max_iterations".)
+- "crossed_bounds": l := u + 1 on every inequality row; the pre-check reports "infeasible_bounds".
+  (Handed to ProxQP itself: "max_iterations" after every inner loop ran to its cap, the most
+  expensive failure measured, 0.2 s at the walking controller's former 300 x 20 caps.)
+- "infeasible_combination": three rows that contradict only together (row k := -(C_i + C_j) with
+  u_k < -(u_i + u_j), no two of them parallel), which the pre-check cannot see; ProxQP runs to its
+  iteration cap ("max_iterations") or, from some warm starts, proves it ("primal_infeasible"), so
+  this is the kind whose cost the iteration caps bound.
 
 Outside the window the problem is passed through untouched. The controller must then send its
 documented safe command (never NaN), report the status, and go back to the QP when it is
@@ -20,9 +28,9 @@ import numpy as np
 
 from qp_controller.exceptions import QpControllerError
 from qp_controller.problem import QpProblem
-from qp_controller.solve import ProxQpSolver, QpSolution
+from qp_controller.solve import ProxQpSolver, QpSolution, check_problem
 
-FAULT_KINDS = ("nan", "infeasible")
+FAULT_KINDS = ("nan", "infeasible", "crossed_bounds", "infeasible_combination")
 
 
 class FaultInjectionError(QpControllerError):
@@ -71,7 +79,36 @@ def corrupt(problem: QpProblem, kind: str) -> QpProblem:
         upper[1] = 1e20
         return replace(problem, H=problem.H.copy(), g=problem.g.copy(), A=problem.A.copy(), b=problem.b.copy(),
                        C=C, l=lower, u=upper)
+    if kind == "crossed_bounds":
+        return replace(problem, H=problem.H.copy(), g=problem.g.copy(), A=problem.A.copy(), b=problem.b.copy(),
+                       C=problem.C.copy(), l=problem.u + 1.0, u=problem.u.copy())
+    if kind == "infeasible_combination":
+        return _contradicting_sum(problem)
     raise FaultInjectionError("kind", kind, f"kind in {FAULT_KINDS}")
+
+
+def _contradicting_sum(problem: QpProblem) -> QpProblem:
+    # Rows i, j with finite upper bounds, not parallel; row k (the first other row) becomes
+    # C_k = -(C_i + C_j) with C_k x <= -(u_i + u_j) - 1, i.e. (C_i + C_j) x >= u_i + u_j + 1, which
+    # C_i x <= u_i and C_j x <= u_j exclude. The first (i, j) whose result the adapter's pre-check
+    # cannot prove infeasible is used (on the robot's QP, the sum of a friction-pyramid pair is
+    # parallel to the normal-force row, which the pre-check would catch).
+    bounded = [row for row in range(problem.C.shape[0]) if problem.u[row] < 1e19 and np.any(problem.C[row] != 0.0)]
+    for position, i in enumerate(bounded):
+        for j in bounded[position + 1:]:
+            if np.linalg.matrix_rank(np.vstack([problem.C[i], problem.C[j]])) < 2:
+                continue
+            k = next(row for row in range(problem.C.shape[0]) if row not in (i, j))
+            C, lower, upper = problem.C.copy(), problem.l.copy(), problem.u.copy()
+            C[k] = -(C[i] + C[j])
+            lower[k] = -1e20
+            upper[k] = -(float(upper[i]) + float(upper[j])) - 1.0
+            corrupted = replace(problem, H=problem.H.copy(), g=problem.g.copy(), A=problem.A.copy(),
+                                b=problem.b.copy(), C=C, l=lower, u=upper)
+            if check_problem(corrupted, 0.0) is None:
+                return corrupted
+    raise FaultInjectionError("kind", "infeasible_combination",
+                              "a problem with two non-parallel bounded rows whose sum is parallel to no row")
 
 
 class FaultInjectingSolver:

@@ -48,6 +48,8 @@ def test_known_problem_is_solved():
     assert solution.found and solution.status == "solved"
     np.testing.assert_allclose(solution.x, [0.2, 0.8], atol=1e-5)
     assert not solution.cold_retry
+    assert 0 < solution.outer_iterations <= SolverSettings().max_iterations
+    assert solution.outer_iterations <= solution.iterations
 
 
 def test_infeasible_problem_reports_status_and_zero_vector():
@@ -60,13 +62,28 @@ def test_infeasible_problem_reports_status_and_zero_vector():
     assert np.array_equal(solution.x, np.zeros(2))
 
 
-@pytest.mark.parametrize("where", ["H", "g", "A", "b", "C", "l", "u"])
-def test_nan_problem_is_not_finite_never_nan_and_capped(where):
+def _nan_in(where: str) -> QpProblem:
     arrays = dict(H=np.eye(2), g=np.zeros(2), A=np.ones((1, 2)), b=np.ones(1), C=np.eye(2)[:1], l=[-1.0], u=[1.0])
     arrays[where] = np.array(arrays[where], dtype=float)
     arrays[where].flat[0] = np.nan
-    settings = SolverSettings()
-    solution = solve_qp(_problem(**arrays), ProxQpSolver(settings))
+    return _problem(**arrays)
+
+
+@pytest.mark.parametrize("where", ["H", "g", "A", "b", "C", "l", "u"])
+def test_nan_problem_is_rejected_before_proxqp_never_nan(where):
+    solution = solve_qp(_nan_in(where), ProxQpSolver())
+    assert not solution.found
+    assert solution.status == "not_finite_problem"
+    assert solution.iterations == 0
+    assert np.all(np.isfinite(solution.x)) and np.array_equal(solution.x, np.zeros(2))
+    assert solution.detail.startswith(f"{where}[0") or solution.detail.startswith("inequality row 0: ")
+    assert "nan" in solution.detail
+
+
+@pytest.mark.parametrize("where", ["H", "g", "A", "b", "C", "l", "u"])
+def test_nan_problem_without_precheck_is_not_finite_and_capped(where):
+    settings = SolverSettings(precheck=False)
+    solution = solve_qp(_nan_in(where), ProxQpSolver(settings))
     assert not solution.found
     assert solution.status == "not_finite"
     assert np.all(np.isfinite(solution.x)) and np.array_equal(solution.x, np.zeros(2))
