@@ -75,10 +75,10 @@ class SolverSettings:
 
     The caps (12, 10) are sized from the iteration counts of every QP of a flat10 (5101) and a
     stairs4 (4701) walk, replayed in order through one warm-started solver: 99 % needed at most
-    3-4 outer iterations and the most any needed was 8 (the first contact switch at t = 0.51 s,
+    3-4 outer iterations and the most any needed was 8 (the first lift-off at t = 0.51 s,
     and the cold retries); inner caps of 6 and even 3 still solved every one of them. So 12 / 10
     leave 1.5x margin on the outer loop and more on the inner one. A cap below 8 is not an option:
-    with 6 the solve at the first contact switch failed, and since a failure drops the warm start,
+    with 6 the solve at the first lift-off failed, and since a failure drops the warm start,
     every later solve failed too (4600 of 5101). With these caps one attempt is at most
     12 * 11 = 132 inner iterations (formerly 15 * 21 = 315, and 300 * 21 = 6300 under the walking
     controller's override); measured worst case with the pre-check off (crossed bounds on every
