@@ -182,6 +182,8 @@ def check_problem(problem: QpProblem, tolerance: float, families: RowFamilies | 
     and one vector comparison; the slow paths below run only on a problem already found bad.
     """
     H, g, A, b, C, lower, upper = problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u
+    if not lower.shape == upper.shape == (C.shape[0],):
+        return None  # wrong sizes: ProxSuite's own message ("solver_error") says which
     if families is None or families.matrix is not C:
         families = row_families(C)
     # Sums: NaN or inf anywhere makes them non-finite (a finite overflow is re-checked exactly).

@@ -157,3 +157,16 @@ def test_precheck_can_be_switched_off_to_measure_proxqp_alone():
     assert not solution.found
     assert solution.status not in solve.PRECHECK_STATUSES
     assert solution.iterations > 0
+
+
+def test_wrong_bound_sizes_are_left_to_proxsuite_s_message():
+    problem = _problem([[1.0, 0.0]], [-FREE, -FREE], [0.8])
+    solution = solve_qp(problem, ProxQpSolver())
+    assert solution.status == "solver_error"
+    assert "wrong argument size" in solution.detail
+
+
+def test_problem_without_inequalities_passes():
+    problem = QpProblem(LAYOUT, np.eye(2), np.array([-1.0, -1.0]), np.array([[1.0, 1.0]]), np.array([1.0]),
+                        np.zeros((0, 2)), np.zeros(0), np.zeros(0))
+    assert check_problem(problem, 1e-6) is None
