@@ -69,6 +69,7 @@ setup(
             "ltl_plan_plot = ltl_planner.plot:main",
             "ltl_push_bench = ltl_locomotion.push_bench:main",
             "ltl_qp_fault_bench = ltl_locomotion.qp_fault_bench:main",
+            "ltl_qp_solve_bound_bench = ltl_locomotion.qp_solve_bound_bench:main",
         ],
     },
 )
