@@ -271,12 +271,18 @@ class WalkingController:
         dropped.
 
         Raises:
-            PlanError: no plan loaded yet (give the first one to reset()), or ``touchdown_index``
+            PlanError: no plan loaded yet (give the first one to reset()), a controller with a
+                double support between steps (``step_double_support_s`` > 0: not supported), or ``touchdown_index``
                 has passed, is not a touchdown of ``plan.footsteps[1].foot``, or is not one after
                 which the current plan is still walking.
         """
         if self._plan is None:
             raise PlanError("replace_plan() before reset(); give the first plan to reset()")
+        if self.config.step_double_support_s > 0.0:
+            raise PlanError(
+                f"replace_plan() with step_double_support_s = {self.config.step_double_support_s} s: a plan switch "
+                "happens at a touchdown into single support; use step_double_support_s = 0"
+            )
         if touchdown_index is not None:
             done = len(self._touchdowns)
             if touchdown_index <= done:
@@ -334,11 +340,41 @@ class WalkingController:
         for j in range(len(steps) - 1 - k):
             index = k + j
             time_of_touchdown_s = self._plan_start_s + next_time_s + steps[index].touchdown_time_s - steps[k].touchdown_time_s
-            position = landing if (j == 0 and landing is not None) else np.array(steps[index].position_in_world, dtype=float)
+            if j == 0 and landing is not None:
+                position = landing
+            elif j == 1 and landing is not None:
+                position = self._predicted_next_landing(landing, time_s)
+            else:
+                position = np.array(steps[index].position_in_world, dtype=float)
             if time_of_touchdown_s >= time_s + lead_s:
                 return self._boundary(index, len(self._touchdowns) + j + 1, time_of_touchdown_s, position, other)
             other = position
         return None
+
+    def _predicted_next_landing(self, first_landing: np.ndarray, time_s: float) -> np.ndarray:
+        """Where the step after the current swing will land [m]: the DCM at the current swing's
+        touchdown as the placement law predicts it (learnt bias removed), carried over the next
+        step about ``first_landing`` by the LIP, then the same step-to-step law and reach box
+        (the absolute law; step-timing adaptation and keyframe bounds are not predicted)."""
+        cfg = self.config
+        steps = self._plan.footsteps
+        k = self._step_index
+        remaining_s = self._step_start_s + self._step_duration() - (time_s - self._plan_start_s)
+        swing = self._swing_foot()
+        dcm_at_first = predict_dcm(self._stance_position[:2], self._dcm_now, remaining_s, self._w_now)
+        dcm_at_first = dcm_at_first - self._heading_frame(k) @ self._prediction_bias[swing]
+        step = steps[k + 1]
+        duration_s = step.touchdown_time_s - steps[k].touchdown_time_s
+        predicted = predict_dcm(first_landing[:2], dcm_at_first, duration_s, self._w)
+        predicted = predicted - self._heading_frame(k + 1) @ self._prediction_bias[step.foot]
+        nominal = np.asarray(step.position_in_world, dtype=float)
+        gain = offset_decay_gain(self._w, self._duration_after(k + 1), cfg.placement_decay_per_step)
+        target = nominal[:2] + gain * (predicted - self._nominal_dcm[k + 1]) + self._integral_correction(k + 1, step.foot)
+        xy = clamp_to_reach(target, first_landing[:2], step.heading_rad, step.foot == FEET[0], cfg.placement,
+                            nominal_xy=nominal[:2])
+        if self._plan.terrain_height_m is not None:
+            xy = keep_on_level(nominal[:2], xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m)
+        return np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
 
     def _boundary(self, index: int, touchdown_index: int, time_s: float, position, other) -> StepBoundary:
         plan = self._plan

@@ -119,6 +119,17 @@ def test_replace_plan_before_reset_is_refused():
         WalkingController(load_robot_model()).replace_plan(flat_scenario().plan)
 
 
+def test_replace_plan_needs_single_support_after_each_touchdown():
+    from qp_controller.walking_controller import ControllerConfig
+
+    controller = WalkingController(load_robot_model(), ControllerConfig(step_double_support_s=0.05))
+    plan = flat_scenario().plan
+    controller.reset(plan, _Standing())
+    with pytest.raises(PlanError, match="replace_plan\\(\\) with step_double_support_s = 0.05 s: a plan switch happens at a "
+                                        "touchdown into single support; use step_double_support_s = 0"):
+        controller.replace_plan(plan)
+
+
 def test_replace_plan_at_a_touchdown_checks_the_touchdown():
     plan = flat_scenario().plan
     controller = _controller_on(plan)
@@ -149,3 +160,33 @@ def test_a_solver_passed_to_the_controller_is_the_one_it_solves_with():
     assert solver.statuses[5:8] == ["not_finite_problem"] * 3, solver.statuses[:10]
     assert solver.statuses[:5] == ["solved"] * 5 and solver.statuses[8] == "solved", solver.statuses[:10]
     assert result.status_counts.get("not_finite_problem") == 3, result.status_counts
+
+
+def test_the_touchdown_after_the_next_is_predicted_by_the_step_to_step_law():
+    # flat10, real PyBullet: 0.10-0.15 s before each touchdown, the boundary one touchdown later.
+    scenario = flat_scenario()
+    controller = WalkingController(load_robot_model())
+    predicted = {}
+
+    def on_tick(ctrl, observation, diagnostics):
+        next_one = ctrl.step_boundary_ahead(observation.time_s)
+        if next_one is None or not diagnostics.phase.startswith("single_support"):
+            return
+        if 0.1 < next_one.time_s - observation.time_s < 0.15 and next_one.touchdown_index + 1 not in predicted:
+            after = ctrl.step_boundary_ahead(observation.time_s, next_one.time_s - observation.time_s + 1e-3)
+            if after is not None:
+                assert after.touchdown_index == next_one.touchdown_index + 1
+                np.testing.assert_allclose(after.other_position_in_world, next_one.position_in_world)
+                predicted[after.touchdown_index] = after.position_in_world.copy()
+
+    result = run_disturbed(scenario, controller=controller, on_tick=on_tick)
+    assert not result.fell, result.fall_detail
+    landed = controller.touchdown_positions_in_world
+    plan_steps = scenario.plan.footsteps
+    indices = [i for i in predicted if i + 1 < len(plan_steps) and i <= len(landed)]
+    assert len(indices) >= 7, sorted(predicted)
+    errors = [float(np.linalg.norm(predicted[i][:2] - landed[i - 1][:2])) for i in indices]
+    nominal = [float(np.linalg.norm(plan_steps[i + 1].position_in_world[:2] - landed[i - 1][:2])) for i in indices]
+    # Measured: 0.020-0.039 m against 0.023-0.056 m for the plan's own footholds.
+    assert max(errors) < 0.05, errors
+    assert np.mean(errors) < np.mean(nominal), (errors, nominal)
