@@ -12,7 +12,7 @@ Preemption mid-walk (docs/preemption.md): the node publishes, latched on /contro
 (ltl_locomotion_msgs/StepBoundary), where the robot will stand at the first touchdown at least
 ``replan_lead_s`` of simulation time ahead, each time that boundary changes: a new touchdown, or
 its predicted footholds moved by more than BOUNDARY_REPUBLISH_M (the swing target follows the
-step-to-step law until it freezes). A plan whose p_0 foot
+step-to-step law until it freezes); it is predicted every BOUNDARY_PERIOD_TICKS ticks. A plan whose p_0 foot
 is at one of the boundaries it published (the planner plans a task received mid-walk from the latest
 one) is walked from that touchdown on, without stopping (WalkingController.replace_plan); a plan
 that arrives after its boundary has passed is not walked, and the node says so.
@@ -49,6 +49,9 @@ BOUNDARY_MATCH_TOLERANCE_M = 1e-3
 BOUNDARIES_KEPT = 8
 # A boundary is published again when its predicted footholds moved this much [m].
 BOUNDARY_REPUBLISH_M = 0.01
+# The boundary is predicted every this many ticks (40-110 us each measured under load, against a
+# 0.66 ms tick: every tick would cost the lockstep 6-17 %) [-].
+BOUNDARY_PERIOD_TICKS = 10
 # A foot touches the ground when its contact wrench carries more than this normal force [N].
 CONTACT_FORCE_THRESHOLD_N = 1e-6
 
@@ -329,7 +332,8 @@ class ControllerNode(Node):
         torques, diagnostics = self._controller.compute(observation)
         if len(self._controller.switches) > self._switches_logged:
             self._log_switches()
-        self._publish_step_boundary(observation, joint_state.header)
+        if self._ticks_answered % BOUNDARY_PERIOD_TICKS == 0:
+            self._publish_step_boundary(observation, joint_state.header)
         effort = self._effort_message
         effort.header = joint_state.header
         effort.name = list(torques)
