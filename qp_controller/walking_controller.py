@@ -49,10 +49,10 @@ from qp_controller.plan_replacement import PlanSwitch, StepBoundary
 from qp_controller.references import QpWeights, TaskReferences
 from qp_controller.robot_model import RobotModel
 from qp_controller.solve import ProxQpSolver, SolverSettings, solve_qp
-
-_WALKING_PHASES = (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT)
 from qp_controller.swing_trajectory import swing_sample_timed
 from sim_bridge.observation import Observation
+
+_WALKING_PHASES = (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT)
 
 
 #: Radius of the sphere feet (config/robot/biped.urdf): foot targets are sphere centres [m].
@@ -323,7 +323,10 @@ class WalkingController:
     def step_boundary_ahead(self, time_s: float, lead_s: float = 0.0) -> StepBoundary | None:
         """The first upcoming touchdown expected at or after simulator time ``time_s + lead_s``
         after which the current plan is still walking (so a plan can take over there), or None
-        (no plan, stop state after stop(), fallen, or no such touchdown left)."""
+        (no plan, stop state after stop(), fallen, or no such touchdown left).
+
+        Footholds: the current swing target for the next touchdown, the step-to-step law one step
+        further for the one after (``_predicted_next_landing``), the plan's footholds beyond."""
         if self._plan is None or self._phase in (diag.PHASE_FALLEN, diag.PHASE_DONE):
             return None
         if self._phase == diag.PHASE_STOP and self._stop_remaining < 0:
