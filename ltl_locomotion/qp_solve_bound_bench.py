@@ -2,7 +2,7 @@
 
 Three measurements (docs/faults_control.md, "QP faults"):
 
-1. Normal solves: flat10 and stairs4 walked closed loop (real PyBullet DIRECT) with each solver
+1. Normal solves: flat10, stairs4 and turns30 walked closed loop (real PyBullet DIRECT) with each solver
    setting under test installed in the controller; per scenario the fall verdict, the safe-command
    ticks after the stop state (must be 0), the solver statuses, and the distribution of ProxQP's
    outer and inner iteration counts per solve.
@@ -38,7 +38,7 @@ from qp_controller.fault_injection import FAULT_KINDS, corrupt
 from qp_controller.solve import ProxQpSolver, SolverSettings, check_problem, row_families
 from qp_controller.walking_controller import ControllerConfig
 
-SCENARIOS = ("flat10", "stairs4")
+SCENARIOS = ("flat10", "stairs4", "turns30")
 SAMPLE_CALLS = range(1000, 3001, 100)
 PRECHECK_REPEATS = 2000  # per clean QP; a tenth of it per corrupted one (the slow paths)
 

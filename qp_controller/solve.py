@@ -73,22 +73,23 @@ class SolverSettings:
     the solution (reported, never rejected) [s]; precheck: run check_problem before ProxQP (False
     only to measure what ProxQP does on its own).
 
-    The caps (12, 10) are sized from the iteration counts of every QP of a flat10 (5101) and a
-    stairs4 (4701) walk, replayed in order through one warm-started solver: 99 % needed at most
-    3-4 outer iterations and the most any needed was 8 (the first lift-off at t = 0.51 s,
-    and the cold retries); inner caps of 6 and even 3 still solved every one of them. So 12 / 10
-    leave 1.5x margin on the outer loop and more on the inner one. A cap below 8 is not an option:
-    with 6 the solve at the first lift-off failed, and since a failure drops the warm start,
-    every later solve failed too (4600 of 5101). With these caps one attempt is at most
-    12 * 11 = 132 inner iterations (formerly 15 * 21 = 315, and 300 * 21 = 6300 under the walking
-    controller's override); measured worst case with the pre-check off (crossed bounds on every
-    row, every inner loop at its cap): docs/faults_control.md.
+    The caps (25, 10) are sized from the iteration counts of every QP of flat10 (5101), stairs4
+    (4701) and turns30 (13,100, three runs) walks: 99 % needed at most 3-4 outer iterations; the
+    most any flat10/stairs4 QP needed was 8 (the first lift-off at t = 0.51 s, and the cold
+    retries), but turns30 needed 9-13 at one tick in some runs (the walk's tiny run-to-run
+    differences decide which), and with a cap of 12 that tick failed once (one safe-command tick).
+    25 leaves ~2x margin over 13; inner caps of 6 and even 3 still solved every flat10/stairs4 QP.
+    A cap below 8 is not an option: with 6 the solve at the first lift-off failed, and since a
+    failure drops the warm start, every later solve failed too (4600 of 5101). With these caps one
+    attempt is at most 25 * 11 = 275 inner iterations (formerly 15 * 21 = 315, and 300 * 21 = 6300
+    under the walking controller's old override); measured worst case with the pre-check off
+    (crossed bounds on every row, every inner loop at its cap): docs/faults_control.md.
     """
 
     eps_abs: float = 1e-6
     eps_rel: float = 0.0
     eps_primal_infeasibility: float = 1e-6
-    max_iterations: int = 12
+    max_iterations: int = 25
     max_inner_iterations: int = 10
     wall_clock_guard_s: float = 1e-3
     precheck: bool = True

@@ -64,8 +64,10 @@ class ControllerConfig:
     """Gains [1/s^2, 1/s], timing and limits of the walking controller."""
 
     weights: QpWeights = field(default_factory=QpWeights)
-    # No wall-clock guard: a result must not depend on how busy the machine is (iteration caps only).
-    solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=300, wall_clock_guard_s=float("inf")))
+    # No wall-clock guard: a result must not depend on how busy the machine is (iteration caps only,
+    # SolverSettings' 25 x 10, sized from every QP of flat10, stairs4 and turns30 walks; the old override of
+    # 300 outer iterations let one infeasible tick run 6300 inner iterations).
+    solver: SolverSettings = field(default_factory=lambda: SolverSettings(wall_clock_guard_s=float("inf")))
     placement: PlacementLimits = field(default_factory=PlacementLimits)
     stop_ticks: int = 10
     friction_coefficient: float = 0.8
