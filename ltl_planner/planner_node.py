@@ -29,7 +29,7 @@ from std_msgs.msg import String
 
 from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus, StepBoundary
 from ltl_planner import messages
-from ltl_planner.plan_outcome import PLANNING, REJECTED, SUCCEEDED, PlanOutcome
+from ltl_planner.plan_outcome import FAILED, PLANNING, PREEMPTED, REJECTED, SUCCEEDED, PlanOutcome
 from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
 from nav_msgs.msg import Path
 from visualization_msgs.msg import MarkerArray
@@ -73,6 +73,11 @@ class PlannerNode(Node):
                                   rule=lambda value: value >= 0, rule_text=">= 0")
         self._com_path_stride = declare(self, "com_path_stride", 10, "every n-th CoM sample, n >= 1",
                                         rule=lambda value: value >= 1, rule_text=">= 1")
+        self._late_margin_s = declare(self, "late_plan_margin_s", 0.02,
+                                      "simulation seconds such as 0.02", rule=lambda value: value >= 0.0,
+                                      rule_text=">= 0")
+        self._max_replans = declare(self, "max_late_replans", 3, "a number of re-plans such as 3",
+                                    rule=lambda value: value >= 0, rule_text=">= 0")
 
         from ltl_locomotion.config_paths import resolve_environment
         from ltl_planner.environment_markers import environment_markers, load_environment
@@ -108,6 +113,10 @@ class PlannerNode(Node):
 
         self._next_job_id = 1
         self._publish_lock = threading.Lock()
+        # Jobs planned from a step boundary: job id -> (boundary touchdown time [s], re-plans so far).
+        # The submit lock makes "is this still the newest job? then re-plan it" atomic against /task.
+        self._boundary_jobs = {}
+        self._submit_lock = threading.Lock()
         self._worker = PlanningWorker(
             WorkerConfig(
                 environment_path=str(environment_path),
@@ -172,12 +181,55 @@ class PlannerNode(Node):
                 f"touchdown expected at t = {boundary.touchdown_time_s:.3f} s"
             )
         self._publish_outcome(PlanOutcome(job_id, task, PLANNING, detail))
-        self._worker.submit(PlanningJob(job_id, task, start), self._timeout_s)
+        with self._submit_lock:
+            if start is not None:
+                self._boundary_jobs[job_id] = (self._step_boundary.touchdown_time_s, 0)
+            self._worker.submit(PlanningJob(job_id, task, start), self._timeout_s)
 
     def _on_outcome(self, outcome: PlanOutcome) -> None:
         # Runs in a worker reader thread (rclpy publishers are thread-safe). The worker gives each
         # job exactly one final outcome: its answer or `preempted`, whichever comes first.
+        if outcome.state == SUCCEEDED and outcome.job_id in self._boundary_jobs:
+            outcome = self._replan_if_late(outcome)
+            if outcome is None:
+                return  # re-planning; this job's final status comes later
+        self._boundary_jobs.pop(outcome.job_id, None)
         self._publish_outcome(outcome)
+
+    def _replan_if_late(self, outcome: PlanOutcome) -> PlanOutcome | None:
+        """A plan from a step boundary is only useful before that touchdown: the controller switches
+        there or never. A late one is not published (the controller would refuse it and the task
+        would be lost); the task is planned again from the newest boundary ahead, up to
+        ``max_late_replans`` times, under the same job (docs/preemption.md). Returns the outcome to
+        publish, or None when re-planning."""
+        with self._submit_lock:
+            touchdown_s, replans = self._boundary_jobs[outcome.job_id]
+            now_s = self.get_clock().now().nanoseconds * 1e-9
+            if now_s + self._late_margin_s < touchdown_s:
+                return outcome
+            late = (f"the plan from the step boundary at t = {touchdown_s:.3f} s was ready at t = {now_s:.3f} s, "
+                    f"less than late_plan_margin_s = {self._late_margin_s} s before that touchdown")
+            if outcome.job_id != self._next_job_id - 1:
+                return PlanOutcome(outcome.job_id, outcome.task, PREEMPTED, f"{late}; a newer task replaces it")
+            if replans >= self._max_replans:
+                return PlanOutcome(
+                    outcome.job_id, outcome.task, FAILED,
+                    f"{late}, after {replans} re-plan(s) (max_late_replans = {self._max_replans}); fix: raise "
+                    "controller_node's replan_lead_s so that planning fits before the touchdown, or send the "
+                    "task again")
+            start = self._replan_start()
+            if start is None:
+                return PlanOutcome(outcome.job_id, outcome.task, FAILED,
+                                   f"{late}, and no step boundary is ahead any more (the walk ended); send the "
+                                   "task again to plan from where the robot stands")
+            boundary = self._step_boundary
+            self._boundary_jobs[outcome.job_id] = (boundary.touchdown_time_s, replans + 1)
+            self._publish_outcome(PlanOutcome(
+                outcome.job_id, outcome.task, PLANNING,
+                f"{late}; re-planning from step boundary {start.touchdown_index} of the walk (touchdown expected "
+                f"at t = {boundary.touchdown_time_s:.3f} s), re-plan {replans + 1} of {self._max_replans}"))
+            self._worker.submit(PlanningJob(outcome.job_id, outcome.task, start), self._timeout_s)
+            return None
 
     def _publish_outcome(self, outcome: PlanOutcome) -> None:
         # Called from the executor and from worker reader threads: one at a time, so statuses go

@@ -15,3 +15,8 @@ planner_node:
     worker_memory_limit_mb: 4096
     # Every n-th CoM sample goes into /plan/com_path [-].
     com_path_stride: 10
+    # A plan from a step boundary of the walk (a task received mid-walk) that is ready less than this
+    # before that touchdown is not published but re-planned from the newest boundary [s, simulation].
+    late_plan_margin_s: 0.02
+    # Re-plans of one task whose plans keep coming too late before it fails, naming the fix [-].
+    max_late_replans: 3
