@@ -75,21 +75,8 @@ def walking_plan_from_messages(
         Footstep(_FOOT_NAMES[int(first.foot)], _foot_position(first, int(first.foot), settings),
                  float(first.heading_rad), offset_s),
     ]
-    for k in range(1, len(steps)):
-        step = steps[k]
-        # In the prismatic-pendulum primitive the stance switches to p_k at zeta_{k-1}: that is
-        # when foot p_k touches down (the same reading as ltl_locomotion.walk_env1).
-        walking_steps.append(
-            Footstep(_FOOT_NAMES[int(step.foot)], _foot_position(step, int(step.foot), settings),
-                     float(step.heading_rad), offset_s + float(steps[k - 1].switch_time_s))
-        )
-    rows = np.array([
-        [s.time_s + offset_s, s.position.x, s.position.y, s.position.z, s.velocity.x, s.velocity.y, s.velocity.z]
-        for s in com_trajectory.samples
-    ])
-    # LIP height: CoM above the stance contact of each sample's step, the nominal value of the plan.
-    stance_z = np.array([steps[min(int(s.step_index), len(steps) - 1)].position.z for s in com_trajectory.samples])
-    com_height_m = float(np.median(rows[:, 3] - stance_z))
+    walking_steps += _later_footsteps(steps, settings, offset_s)
+    rows, com_height_m = _com_rows(com_trajectory, steps, offset_s)
     try:
         # Lead-in: the LIP start from rest on both feet (the planner starts moving at t = 0).
         lead_in = _com_samples(walking_steps, com_height_m)
@@ -98,6 +85,30 @@ def walking_plan_from_messages(
                            terrain_height_m=terrain_height_m)
     except PlanError as error:
         raise PlanConversionError(f"the planner's footsteps are not a walk the controller can track: {error}") from error
+
+
+def _later_footsteps(steps, settings: ConversionSettings, offset_s: float) -> list:
+    """Footsteps of the planner's p_1 .. p_K; p_k touches down at zeta_{k-1} (+ ``offset_s``): in the
+    prismatic-pendulum primitive the stance switches to p_k then (the same reading as
+    ltl_locomotion.walk_env1)."""
+    from qp_controller.plan import Footstep
+
+    return [
+        Footstep(_FOOT_NAMES[int(step.foot)], _foot_position(step, int(step.foot), settings),
+                 float(step.heading_rad), offset_s + float(steps[k - 1].switch_time_s))
+        for k, step in enumerate(steps) if k > 0
+    ]
+
+
+def _com_rows(com_trajectory, steps, offset_s: float):
+    """(rows t, x, y, z, vx, vy, vz with t shifted by ``offset_s``, nominal LIP CoM height [m]): the
+    height is the median of the CoM above the stance contact of each sample's step."""
+    rows = np.array([
+        [s.time_s + offset_s, s.position.x, s.position.y, s.position.z, s.velocity.x, s.velocity.y, s.velocity.z]
+        for s in com_trajectory.samples
+    ])
+    stance_z = np.array([steps[min(int(s.step_index), len(steps) - 1)].position.z for s in com_trajectory.samples])
+    return rows, float(np.median(rows[:, 3] - stance_z))
 
 
 def _foot_position(step, foot: int, settings: ConversionSettings) -> np.ndarray:
@@ -170,18 +181,8 @@ def replacement_plan_from_messages(
         Footstep(_FOOT_NAMES[1 - int(first.foot)], other, float(first.heading_rad), 0.0),
         Footstep(_FOOT_NAMES[int(first.foot)], _foot_position(first, int(first.foot), settings), float(first.heading_rad), 0.0),
     ]
-    for k in range(1, len(steps)):
-        step = steps[k]
-        walking_steps.append(
-            Footstep(_FOOT_NAMES[int(step.foot)], _foot_position(step, int(step.foot), settings),
-                     float(step.heading_rad), offset_s + float(steps[k - 1].switch_time_s))
-        )
-    rows = np.array([
-        [s.time_s + offset_s, s.position.x, s.position.y, s.position.z, s.velocity.x, s.velocity.y, s.velocity.z]
-        for s in com_trajectory.samples
-    ])
-    stance_z = np.array([steps[min(int(s.step_index), len(steps) - 1)].position.z for s in com_trajectory.samples])
-    com_height_m = float(np.median(rows[:, 3] - stance_z))
+    walking_steps += _later_footsteps(steps, settings, offset_s)
+    rows, com_height_m = _com_rows(com_trajectory, steps, offset_s)
     try:
         return WalkingPlan(tuple(walking_steps), rows, com_height_m=com_height_m, terrain_height_m=terrain_height_m)
     except PlanError as error:

@@ -867,6 +867,25 @@ static PyObject *dict_item(PyObject *d, const char *key, int *err) {
     return v;
 }
 
+/* The terrain part of the problem dict (see _terrain_arrays in compiled.py). */
+static void read_terrain(Search *s, PyObject *problem, const Buf *pieces, const Buf *levels, const Buf *slopes,
+                         const Buf *raw_obstacles, int *err) {
+    s->npieces = (int)(NITEMS(*pieces) / 13);
+    s->pieces = DPTR(*pieces);
+    s->nlevels = (int)(NITEMS(*levels) / 6);
+    s->levels = DPTR(*levels);
+    s->nslopes = (int)(NITEMS(*slopes) / 6);
+    s->slopes = DPTR(*slopes);
+    s->raw_obstacles = DPTR(*raw_obstacles);
+    s->ground_height = dict_double(problem, "ground_height", err);
+    s->ground_action = (int64_t)dict_double(problem, "ground_action", err);
+    static const char *bounds[4] = {"bounds_x0", "bounds_y0", "bounds_x1", "bounds_y1"};
+    for (int k = 0; k < 4; k++) s->bounds[k] = dict_double(problem, bounds[k], err);
+    s->clearance = dict_double(problem, "clearance", err);
+    s->edge_margin = dict_double(problem, "foot_edge_margin", err);
+    s->max_foot_slope = dict_double(problem, "max_foot_slope", err);
+}
+
 enum {
     B_TABLE, B_SINK, B_ACCEPT, B_FIELD, B_TBMODE, B_TBVS, B_TBV, B_TBPS, B_TBPL, B_TBB1S, B_TBB1, B_TBAS, B_TBA,
     B_OBS, B_REG, B_REGPS, B_POLY, B_PIECES, B_LEVELS, B_SLOPES, B_RAWOBS, B_COUNT
@@ -940,22 +959,7 @@ static PyObject *py_search(PyObject *Py_UNUSED(self), PyObject *args) {
         s.reg_poly_start = QPTR(bufs[B_REGPS]);
         s.poly = DPTR(bufs[B_POLY]);
         s.max_rise = dict_double(problem, "max_rise", &err);
-        s.npieces = (int)(NITEMS(bufs[B_PIECES]) / 13);
-        s.pieces = DPTR(bufs[B_PIECES]);
-        s.nlevels = (int)(NITEMS(bufs[B_LEVELS]) / 6);
-        s.levels = DPTR(bufs[B_LEVELS]);
-        s.nslopes = (int)(NITEMS(bufs[B_SLOPES]) / 6);
-        s.slopes = DPTR(bufs[B_SLOPES]);
-        s.raw_obstacles = DPTR(bufs[B_RAWOBS]);
-        s.ground_height = dict_double(problem, "ground_height", &err);
-        s.ground_action = (int64_t)dict_double(problem, "ground_action", &err);
-        s.bounds[0] = dict_double(problem, "bounds_x0", &err);
-        s.bounds[1] = dict_double(problem, "bounds_y0", &err);
-        s.bounds[2] = dict_double(problem, "bounds_x1", &err);
-        s.bounds[3] = dict_double(problem, "bounds_y1", &err);
-        s.clearance = dict_double(problem, "clearance", &err);
-        s.edge_margin = dict_double(problem, "foot_edge_margin", &err);
-        s.max_foot_slope = dict_double(problem, "max_foot_slope", &err);
+        read_terrain(&s, problem, &bufs[B_PIECES], &bufs[B_LEVELS], &bufs[B_SLOPES], &bufs[B_RAWOBS], &err);
         s.lattice = lattice;
         s.inv_p = dict_double(problem, "inv_position", &err);
         s.inv_h = dict_double(problem, "inv_heading", &err);
@@ -1125,23 +1129,8 @@ static PyObject *py_probe_terrain(PyObject *Py_UNUSED(self), PyObject *args) {
     }
     PyObject *out = NULL;
     if (!err) {
-        s.npieces = (int)(NITEMS(bufs[0]) / 13);
-        s.pieces = DPTR(bufs[0]);
-        s.nlevels = (int)(NITEMS(bufs[1]) / 6);
-        s.levels = DPTR(bufs[1]);
-        s.nslopes = (int)(NITEMS(bufs[2]) / 6);
-        s.slopes = DPTR(bufs[2]);
         s.nobs = (int)(NITEMS(bufs[3]) / 4);
-        s.raw_obstacles = DPTR(bufs[3]);
-        s.ground_height = dict_double(problem, "ground_height", &err);
-        s.ground_action = (int64_t)dict_double(problem, "ground_action", &err);
-        s.bounds[0] = dict_double(problem, "bounds_x0", &err);
-        s.bounds[1] = dict_double(problem, "bounds_y0", &err);
-        s.bounds[2] = dict_double(problem, "bounds_x1", &err);
-        s.bounds[3] = dict_double(problem, "bounds_y1", &err);
-        s.clearance = dict_double(problem, "clearance", &err);
-        s.edge_margin = dict_double(problem, "foot_edge_margin", &err);
-        s.max_foot_slope = dict_double(problem, "max_foot_slope", &err);
+        read_terrain(&s, problem, &bufs[0], &bufs[1], &bufs[2], &bufs[3], &err);
     }
     if (!err) {
         out = PyList_New(NITEMS(bx));
