@@ -57,15 +57,23 @@ def test_a_newer_job_preempts_the_running_one(worker):
     assert outcomes.wait_for(2, timeout_s=60).state == "succeeded"
 
 
-def test_a_job_past_its_timeout_fails_by_name(worker):
-    planning, outcomes = worker
-    planning.submit(PlanningJob(1, "F blue & F red & F G yellow & G !obs"), timeout_s=0.2)
-    import time
+def test_a_job_past_its_timeout_fails_by_name():
+    # Uniform-cost search of env3 phi2 (462k expansions, ~1 s on the compiled engine): 20x longer
+    # than the timeout, so the job is surely still running when the timeout is checked.
+    outcomes = _Outcomes()
+    planning = PlanningWorker(WorkerConfig(str(ENVIRONMENTS / "env3.yaml"), "scn2", "none", 4096), outcomes)
+    try:
+        planning.submit(PlanningJob(1, "F blue & F red & F G yellow & G !obs"), timeout_s=0.05)
+        import time
 
-    time.sleep(0.5)
-    planning.check_timeout()
-    outcome = outcomes.wait_for(1, timeout_s=5)
-    assert outcome.state == "failed"
+        deadline = time.monotonic() + 30
+        while not outcomes.items and time.monotonic() < deadline:
+            time.sleep(0.01)
+            planning.check_timeout()
+        outcome = outcomes.wait_for(1, timeout_s=5)
+    finally:
+        planning.close()
+    assert outcome.state == "failed", outcome.detail
     assert "planning ran past timeout_s" in outcome.detail
 
 
