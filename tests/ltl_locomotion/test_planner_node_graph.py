@@ -15,9 +15,12 @@ FINAL = ("succeeded", "infeasible", "rejected", "failed", "preempted")
 
 @pytest.fixture
 def planner_graph(request):
-    world = getattr(request, "param", TEST_WORLD)
+    world, *params = getattr(request, "param", (TEST_WORLD,))
     domain_id = private_domain_id(10 + (0 if world == TEST_WORLD else 1))
-    process = launcher(["--env", world, "--nodes", "planner_node"], domain_id)
+    args = ["--env", world, "--nodes", "planner_node"]
+    for param in params:
+        args += ["--param", param]
+    process = launcher(args, domain_id)
     client = None
     try:
         process.wait_for_line(PLANNER_READY, timeout_s=30)
@@ -78,10 +81,12 @@ def test_empty_and_overlong_tasks_are_rejected_by_name(planner_graph):
     assert f"task is {len(huge)} characters long" in status.detail
 
 
-@pytest.mark.parametrize("planner_graph", ["env1"], indirect=True)
+# Uniform-cost search of eq. (17) on env3: ~1 s even on the compiled engine (A* with the default
+# heuristic plans it in ~0.1 s, too fast to be sure it is still running when the next task comes).
+@pytest.mark.parametrize("planner_graph", [("env3", "planner_node.heuristic:=none")], indirect=True)
 def test_a_new_task_preempts_a_running_search_and_the_node_stays_responsive(planner_graph):
     _process, client, _domain_id = planner_graph
-    slow = "F blue & F red & F G yellow & G !obs"  # eq. (17) on env1: seconds of A*
+    slow = "F blue & F red & F G yellow & G !obs"
     sent = client.send(slow)
     client.wait_for_state(slow, ("planning",), timeout_s=10, after_s=sent)
     quick = "F yellow & G !obs"
