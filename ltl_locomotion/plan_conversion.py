@@ -21,6 +21,14 @@ planner's own step 0 takes from its switch to its end (touchdown to apex of the 
 p_0's touchdown comes as long before the apex over it as p_1's does before the apex over p_1.
 ``start_contact_xy`` is the inverse of the foot placement: the planner's contact point p_0 for a
 foot standing at a given point.
+
+Gaits (``first_plan_from_messages``, the ``gait`` parameter of sim_node and controller_node): a
+plan received while standing is walked ``as_planned`` (walking_plan_from_messages: the planner's
+steps, times and c(t)) or ``robot_paced`` (ltl_locomotion.robot_paced.robot_paced_plan, the
+function ``ltl_walk env1`` uses: the planner's contact path in 0.4 s robot steps, CoM reference the
+LIP of those footsteps). Both nodes call the same function, so the simulator stands the robot on
+the initial contacts the controller walks from. A replacement plan mid-walk is always converted by
+replacement_plan_from_messages (as planned, from the boundary), whatever the gait.
 """
 
 from dataclasses import dataclass
@@ -34,6 +42,15 @@ RIGHT = 1
 _FOOT_NAMES = {LEFT: "left_foot", RIGHT: "right_foot"}
 # The foot sphere centre stands this high above the terrain (the URDF's foot radius) [m].
 FOOT_RADIUS_M = 0.01
+
+
+# The conversions of a plan received while standing (the ``gait`` parameter) [-].
+AS_PLANNED = "as_planned"
+ROBOT_PACED = "robot_paced"
+GAITS = (ROBOT_PACED, AS_PLANNED)
+# A standing robot's measured CoM is this close to where its plan's standing posture puts it [m]
+# (the two gaits put it 0.05 m apart in height on env1: robot-paced walks 0.70 m, the planner 0.65 m).
+STANDING_COM_TOLERANCE_M = 0.02
 
 
 class PlanConversionError(LtlLocomotionError):
@@ -85,6 +102,40 @@ def walking_plan_from_messages(
                            terrain_height_m=terrain_height_m)
     except PlanError as error:
         raise PlanConversionError(f"the planner's footsteps are not a walk the controller can track: {error}") from error
+
+
+def first_plan_from_messages(footstep_plan, com_trajectory, gait: str, terrain_height_m,
+                             settings: ConversionSettings = ConversionSettings()):
+    """WalkingPlan of a plan received while standing, for ``gait`` (module docstring).
+
+    ``terrain_height_m(x, y)`` [m]: the terrain the robot walks on (the robot-paced footholds stand
+    flat on it; the as-planned conversion keeps feedback-moved footholds on the planned level).
+
+    Raises:
+        PlanConversionError: ``gait`` not in GAITS, or the messages as walking_plan_from_messages.
+    """
+    if gait == AS_PLANNED:
+        return walking_plan_from_messages(footstep_plan, com_trajectory, settings, terrain_height_m)
+    if gait != ROBOT_PACED:
+        raise PlanConversionError(f"gait = {gait!r} is not one of {', '.join(GAITS)}; fix the gait parameter")
+    from ltl_locomotion.robot_paced import robot_paced_plan
+    from qp_controller.exceptions import PlanError
+
+    _check_pair(footstep_plan, com_trajectory)
+    steps = footstep_plan.footsteps
+    points = [(s.position.x, s.position.y, s.position.z, s.heading_rad) for s in steps]
+    try:
+        return robot_paced_plan(points, foot_name(steps[0].foot), terrain_height_m, step_width_m=settings.step_width_m)
+    except PlanError as error:
+        raise PlanConversionError(f"the robot-paced footsteps are not a walk the controller can track: {error}") from error
+
+
+def standing_com_in_world(plan) -> np.ndarray:
+    """CoM position [m] of the robot standing at the start of ``plan`` (ltl_locomotion.walk.standing_posture,
+    as sim_node resets it): above the first CoM sample, ``plan.com_height_m`` above the higher foot's ground."""
+    ground_m = max(float(f.position_in_world[2]) for f in plan.footsteps[:2]) - FOOT_RADIUS_M
+    x, y = (float(v) for v in plan.com_samples_in_world[0, 1:3])
+    return np.array([x, y, ground_m + plan.com_height_m])
 
 
 def _later_footsteps(steps, settings: ConversionSettings, offset_s: float) -> list:

@@ -17,6 +17,13 @@ is at one of the boundaries it published (the planner plans a task received mid-
 one) is walked from that touchdown on, without stopping (WalkingController.replace_plan); a plan
 that arrives after its boundary has passed is not walked, and the node says so.
 
+Gait (parameter ``gait``, ltl_locomotion.plan_conversion.first_plan_from_messages): a plan received
+while standing is walked ``as_planned`` (the planner's steps, times and c(t)) or ``robot_paced``
+(the planner's contact path in 0.4 s robot steps, as ``ltl_walk env1``; the controller then runs
+with ltl_locomotion.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG). sim_node's ``gait`` must be the
+same: the first plan is walked only if the measured CoM is where that plan's standing posture puts
+it. A replacement mid-walk is converted as planned whatever the gait (docs/preemption.md).
+
 A WaitSet + take loop (ltl_locomotion.take_loop_node) is the only reader: at 1 kHz the
 executor's per-message overhead would eat the tick.
 """
@@ -108,9 +115,10 @@ class ControllerNode(Node):
     """Take loop around a WalkingController."""
 
     def __init__(self, controller_factory):
-        """``controller_factory() -> WalkingController``."""
+        """``controller_factory(gait) -> WalkingController`` (``gait`` one of plan_conversion.GAITS)."""
         super().__init__("controller_node")
         from ltl_locomotion.parameters_node import declare
+        from ltl_locomotion.plan_conversion import GAITS
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
         declare(self, "diagnostics_stride", 1, "every n-th tick, n >= 1", rule=lambda value: value >= 1,
@@ -120,8 +128,10 @@ class ControllerNode(Node):
             self, "replan_lead_s", 0.15, "simulation seconds such as 0.15", rule=lambda value: value >= 0.0,
             rule_text=">= 0",
         ))
+        self._gait = declare(self, "gait", "as_planned", f"one of {', '.join(GAITS)}, as sim_node's gait",
+                             rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
         self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
-        self._controller = controller_factory()
+        self._controller = controller_factory(self._gait)
         from ltl_locomotion.config_paths import resolve_environment
         from ltl_planner.environment.environment import Environment
 
@@ -190,9 +200,9 @@ class ControllerNode(Node):
         boundary, or a new walk once the last one is done (module docstring)."""
         from ltl_locomotion.plan_conversion import (
             PlanConversionError,
+            first_plan_from_messages,
             initial_stance_position,
             replacement_plan_from_messages,
-            walking_plan_from_messages,
         )
         from qp_controller.exceptions import PlanError
 
@@ -206,7 +216,7 @@ class ControllerNode(Node):
                 plan = replacement_plan_from_messages(footsteps, com, boundary.other_position_in_world,
                                                       terrain_height_m=terrain)
             else:
-                plan = walking_plan_from_messages(footsteps, com, terrain_height_m=terrain)
+                plan = first_plan_from_messages(footsteps, com, self._gait, terrain)
         except PlanConversionError as error:
             log.error(f"ignoring the plan for {footsteps.task!r}: {error}")
             return
@@ -242,6 +252,8 @@ class ControllerNode(Node):
             return
         # A plan starts from the stop state; once a walk is done a new one is walked only if it starts
         # where the robot stands (the robot is never moved).
+        if not self._has_plan and not self._stands_on(plan, observation):
+            return
         mismatch_m = self._start_mismatch_m(plan)
         if mismatch_m <= PLAN_START_TOLERANCE_M:
             self._controller.reset(plan, observation)
@@ -256,6 +268,22 @@ class ControllerNode(Node):
                 f"touchdowns (tolerance {PLAN_START_TOLERANCE_M} m); a plan from the environment's start pose "
                 "is walked only from there"
             )
+
+    def _stands_on(self, plan, observation) -> bool:
+        """True when the measured CoM is where sim_node's reset for ``plan`` puts it; else say why."""
+        from ltl_locomotion.plan_conversion import STANDING_COM_TOLERANCE_M, standing_com_in_world
+
+        expected = standing_com_in_world(plan)
+        offset_m = float(np.linalg.norm(observation.com_position_in_world - expected))
+        if offset_m <= STANDING_COM_TOLERANCE_M:
+            return True
+        self.get_logger().error(
+            f"not walking the plan: the measured CoM {np.round(observation.com_position_in_world, 3).tolist()} m is "
+            f"{offset_m:.3f} m from where the simulator's reset for gait {self._gait!r} puts it "
+            f"{np.round(expected, 3).tolist()} m (tolerance {STANDING_COM_TOLERANCE_M} m); fix: give sim_node and "
+            "controller_node the same gait parameter (and the same environment)"
+        )
+        return False
 
     def _matching_boundary(self, foot: str, position_in_world):
         """The latest published step boundary whose foot and foothold are the plan's p_0, or None."""
@@ -406,12 +434,16 @@ def _diagnostics_message(diagnostics, header) -> ControllerDiagnostics:
     )
 
 
-def build_walking_controller():
-    """The WalkingController of qp_controller on the project's URDF."""
+def build_walking_controller(gait: str = "as_planned"):
+    """The WalkingController of qp_controller on the project's URDF, configured for ``gait``
+    (robot_paced: ltl_locomotion.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG, as ltl_walk env1)."""
+    from ltl_locomotion.plan_conversion import ROBOT_PACED
+    from ltl_locomotion.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG
     from qp_controller.robot_model import load_robot_model
     from qp_controller.walking_controller import ControllerConfig, WalkingController
 
-    return WalkingController(load_robot_model(), ControllerConfig())
+    config = ROBOT_PACED_CONTROLLER_CONFIG if gait == ROBOT_PACED else ControllerConfig()
+    return WalkingController(load_robot_model(), config)
 
 
 def main(args=None) -> int:

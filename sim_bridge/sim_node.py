@@ -2,7 +2,9 @@
 
 Start: it waits (simulation time standing still at 0) for the first plan on /plan/footsteps +
 /plan/com_trajectory, resets the robot once, standing on the plan's initial contacts
-(ltl_locomotion.plan_conversion), and from then on only joint torques move it.
+(ltl_locomotion.plan_conversion.first_plan_from_messages for the ``gait`` parameter, the function
+controller_node converts the plan with: set the same gait on both), and from then on only joint
+torques move it.
 
 Every tick k (stamp k * 1 ms of simulation time) it publishes /clock (rosgraph_msgs/Clock),
 /joint_states (sensor_msgs/JointState: positions, velocities, and the efforts applied on the tick
@@ -78,6 +80,10 @@ class SimNode(Node):
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
         declare(self, "environment", "env1", "a name in config/environments or a YAML path")
         declare(self, "gui", False, "true or false")
+        from ltl_locomotion.plan_conversion import GAITS
+
+        self._gait = declare(self, "gait", "as_planned", f"one of {', '.join(GAITS)}, as controller_node's gait",
+                             rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
         declare(self, "command_timeout_s", 0.05, "a wall-clock wait per tick in seconds such as 0.05",
                 rule=lambda value: value > 0.0, rule_text="> 0")
         declare(self, "startup_timeout_s", 120.0, "seconds to wait for the first plan such as 120.0",
@@ -199,9 +205,13 @@ class SimNode(Node):
         The robot is reset once, standing on the plan's initial contacts; later plans are the
         controller's business: nothing is moved during a run.
         """
-        from ltl_locomotion.plan_conversion import PlanConversionError, walking_plan_from_messages
+        from ltl_locomotion.config_paths import resolve_environment
+        from ltl_locomotion.plan_conversion import PlanConversionError, first_plan_from_messages
         from ltl_locomotion.walk import standing_posture
+        from ltl_planner.environment.environment import Environment
         from qp_controller.robot_model import load_robot_model
+
+        terrain = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value))).terrain
 
         self.get_logger().info("waiting for a plan on /plan/footsteps and /plan/com_trajectory")
         footsteps = com = None
@@ -215,7 +225,7 @@ class SimNode(Node):
             if footsteps is None or com is None or footsteps.header.stamp != com.header.stamp:
                 continue
             try:
-                plan = walking_plan_from_messages(footsteps, com)
+                plan = first_plan_from_messages(footsteps, com, self._gait, terrain.height_scalar)
             except PlanConversionError as error:
                 self.get_logger().error(f"ignoring the plan for {footsteps.task!r}: {error}")
                 footsteps = com = None

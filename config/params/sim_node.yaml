@@ -11,3 +11,7 @@ sim_node:
     max_consecutive_missed_commands: 200
     # Ticks between /sim/diagnostics reports [-].
     diagnostics_period_ticks: 100
+    # Conversion of a plan received while standing (ltl_locomotion/plan_conversion.py, docs/graph.md):
+    # as_planned (the planner's steps, times and CoM) or robot_paced (its contact path in 0.4 s robot
+    # steps, as ltl_walk env1). Must equal controller_node's gait. A mid-walk replacement is always as planned.
+    gait: as_planned

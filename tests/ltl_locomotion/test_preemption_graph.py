@@ -32,6 +32,8 @@ SEND_AT_BOUNDARY = 3
 STEPS_AFTER_SWITCH = 8
 # Hard bound on simulated time (sim_node max_ticks) [ms].
 MAX_TICKS = 14000
+# The conversion of task 1, received while standing (controller_node's and sim_node's gait) [-].
+GAIT = "as_planned"
 FINAL = ("succeeded", "infeasible", "rejected", "failed", "preempted")
 SWITCH_LINE = (r"switched to the plan for '(?P<task>[^']*)' at touchdown (?P<index>\d+) \(t = (?P<time>[0-9.]+) s\)"
                r" after (?P<old_steps>\d+) steps of the old plan; its initial contacts are (?P<stance>[0-9.]+) m "
@@ -81,7 +83,10 @@ class _Boundaries:
 def preempted_run(tmp_path_factory):
     bag = tmp_path_factory.mktemp("preemption") / "run.mcap"
     domain_id = private_domain_id(90)
-    process = launcher(["--env", TEST_WORLD, "--record", str(bag), "--param", f"sim_node.max_ticks:={MAX_TICKS}"],
+    # Task 1 is walked as planned (the gait this test's boundaries and switch were measured with);
+    # the replacement is converted as planned whatever the gait (plan_conversion).
+    process = launcher(["--env", TEST_WORLD, "--record", str(bag), "--param", f"sim_node.max_ticks:={MAX_TICKS}",
+                        "--param", f"sim_node.gait:={GAIT}", "--param", f"controller_node.gait:={GAIT}"],
                        domain_id)
     client = TaskClient(domain_id)
     try:
