@@ -8,7 +8,6 @@ at ζ_k. The robot's feet sit under its hips: each goes half the step width to i
 ``initial_double_support_s`` before the plan's t = 0 (the planner starts moving at 0.5 m/s).
 """
 
-import dataclasses
 
 import numpy as np
 import yaml
@@ -126,5 +125,4 @@ def robot_paced_plan_from_result(result, environment, **options) -> WalkingPlan:
 
 def with_body_clearance(environment, clearance_m: float = BODY_CLEARANCE_M):
     """``environment`` with the planner's obstacle clearance raised to this robot's body clearance."""
-    robot = dataclasses.replace(environment.robot, clearance_m=max(environment.robot.clearance_m, clearance_m))
-    return dataclasses.replace(environment, robot=robot)
+    return environment.with_body_clearance(clearance_m)

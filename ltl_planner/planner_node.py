@@ -76,6 +76,9 @@ class PlannerNode(Node):
         self._late_margin_s = declare(self, "late_plan_margin_s", 0.02,
                                       "simulation seconds such as 0.02", rule=lambda value: value >= 0.0,
                                       rule_text=">= 0")
+        body_clearance_m = declare(self, "body_clearance_m", 0.0,
+                                   "metres such as 0.2 (0: the environment file's robot.clearance_m)",
+                                   rule=lambda value: value >= 0.0, rule_text=">= 0")
         self._max_replans = declare(self, "max_late_replans", 3, "a number of re-plans such as 3",
                                     rule=lambda value: value >= 0, rule_text=">= 0")
 
@@ -123,6 +126,7 @@ class PlannerNode(Node):
                 scenario=scenario,
                 heuristic=heuristic,
                 memory_limit_mb=memory_limit_mb,
+                body_clearance_m=float(body_clearance_m),
             ),
             self._on_outcome,
         )

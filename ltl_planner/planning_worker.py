@@ -12,7 +12,7 @@ order. Preemption is cooperative first: a CancelJob makes the running A* stop at
 ``should_stop`` poll, so a burst of tasks costs no process churn; a worker that does not finish the
 cancelled job within ``CANCEL_GRACE_S`` is killed and its queued jobs go to the warm standby.
 
-Run as ``python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURISTIC MEMORY_LIMIT_MB``.
+Run as ``python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURISTIC MEMORY_LIMIT_MB [BODY_CLEARANCE_M]``.
 """
 
 import os
@@ -95,12 +95,15 @@ class WorkerConfig:
         scenario: keyframe selection scenario name (paper Sec. VI, scn. 1/2).
         heuristic: A* heuristic name.
         memory_limit_mb: address-space cap of the worker process [MiB]; 0 for none.
+        body_clearance_m: plan with the environment's robot.clearance_m raised to at least this [m]
+            (Environment.with_body_clearance); 0 keeps the file's value.
     """
 
     environment_path: str
     scenario: str
     heuristic: str
     memory_limit_mb: int
+    body_clearance_m: float = 0.0
 
 
 def _write_frame(stream, payload: object) -> None:
@@ -150,6 +153,7 @@ class PlanningProcess:
                 config.scenario,
                 config.heuristic,
                 str(config.memory_limit_mb),
+                repr(float(config.body_clearance_m)),
             ],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
@@ -370,6 +374,7 @@ def _limit_memory(memory_limit_mb: int) -> None:
 def worker_main(argv: list) -> int:
     """Child side: load the environment once, then answer jobs in order until stdin closes."""
     environment_path, scenario, heuristic, memory_limit_mb = argv[0], argv[1], argv[2], int(argv[3])
+    body_clearance_m = float(argv[4]) if len(argv) > 4 else 0.0
     # Keep a private stdout for frames; library prints go to stderr.
     frames_out = os.fdopen(os.dup(1), "wb", buffering=0)
     os.dup2(2, 1)
@@ -401,6 +406,8 @@ def worker_main(argv: list) -> int:
     from ltl_planner.task_solver import TaskSolver
 
     solver = TaskSolver(environment_path=environment_path, scenario=scenario, heuristic=heuristic)
+    if body_clearance_m > 0.0:
+        solver.environment = solver.environment.with_body_clearance(body_clearance_m)
     environment = solver.environment
     while True:
         job = jobs.get()

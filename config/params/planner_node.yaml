@@ -20,3 +20,7 @@ planner_node:
     late_plan_margin_s: 0.02
     # Re-plans of one task whose plans keep coming too late before it fails, naming the fix [-].
     max_late_replans: 3
+    # Plan with the environment's robot.clearance_m raised to at least this [m]: the biped's shanks
+    # and feet need ~0.2 m from obstacles around the planner's centre line (docs/graph.md); 0 keeps
+    # the environment file's value (Table I, `python -m ltl_planner.bench`, uses the file's 0.1 m).
+    body_clearance_m: 0.2

@@ -14,4 +14,4 @@ sim_node:
     # Conversion of a plan received while standing (ltl_locomotion/plan_conversion.py, docs/graph.md):
     # as_planned (the planner's steps, times and CoM) or robot_paced (its contact path in 0.4 s robot
     # steps, as ltl_walk env1). Must equal controller_node's gait. A mid-walk replacement is always as planned.
-    gait: as_planned
+    gait: robot_paced

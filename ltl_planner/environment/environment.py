@@ -4,7 +4,7 @@ Load one with ``Environment.from_yaml(path)``; see docs/planner.md for the schem
 """
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -134,6 +134,13 @@ class Environment:
     def regions_of(self, prop: str) -> list:
         """The regions labelled ``prop`` (may be empty: a known proposition with no region)."""
         return [region for region in self.regions if region.prop == prop]
+
+    def with_body_clearance(self, clearance_m: float) -> "Environment":
+        """This environment with robot.clearance_m raised to at least ``clearance_m`` [m]: the
+        planner's centre-line clearance to obstacles and the world edge, set to what a walking
+        robot's feet and shanks need (Table I keeps the file's value)."""
+        robot = replace(self.robot, clearance_m=max(self.robot.clearance_m, float(clearance_m)))
+        return replace(self, robot=robot)
 
     # --- collisions ----------------------------------------------------------------------------
     def in_collision(self, x, y, clearance_m=None) -> np.ndarray:

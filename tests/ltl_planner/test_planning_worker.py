@@ -111,3 +111,26 @@ def test_a_job_from_a_step_boundary_plans_from_there_on_its_foot():
     assert from_start.steps[0].position_in_world[:2] == (0.5, 1.5)
     assert from_start.steps[0].foot == 0
     assert "step boundary" not in from_start.detail
+
+
+def test_body_clearance_keeps_the_plan_that_far_from_obstacles():
+    from ltl_planner.environment import Environment
+
+    env = Environment.from_yaml(ENVIRONMENTS / "env1.yaml")
+    assert env.robot.clearance_m == 0.1
+    task = "((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs"
+    nearest = {}
+    for clearance in (0.0, 0.2):
+        outcomes = _Outcomes()
+        planning = PlanningWorker(WorkerConfig(str(ENVIRONMENTS / "env1.yaml"), "scn1", "levelset", 4096,
+                                               body_clearance_m=clearance), outcomes)
+        try:
+            planning.submit(PlanningJob(1, task), timeout_s=60)
+            outcome = outcomes.wait_for(1, timeout_s=60)
+        finally:
+            planning.close()
+        assert outcome.state == "succeeded", outcome.detail
+        xy = outcome.com.position_in_world[:, :2]
+        nearest[clearance] = max(c for c in (0.0, 0.1, 0.15, 0.2) if not env.in_collision(xy[:, 0], xy[:, 1], c).any())
+    # The file's 0.1 m plan passes closer than 0.15 m to an obstacle or edge; the 0.2 m plan never does.
+    assert nearest == {0.0: 0.1, 0.2: 0.2}
