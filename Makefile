@@ -50,7 +50,7 @@ $(STAMPS)/msgs: $(MSG_SOURCES) $(STAMPS)/wheels
 		"import rclpy, pinocchio, proxsuite, pybullet, mcap; import ltl_locomotion_msgs.msg"
 	@touch $@
 
-$(STAMPS)/package: setup.py setup.cfg package.xml ltl_planner/search/_astar_core.c $(STAMPS)/msgs
+$(STAMPS)/package: pyproject.toml setup.py setup.cfg package.xml ltl_planner/search/_astar_core.c $(STAMPS)/msgs
 	@$(STEP) "install ltl_locomotion (editable, compiles the planner core) and its console scripts" $(LOGS)/package.log \
 		$(PY) -m pip install --disable-pip-version-check --no-input --no-deps --no-build-isolation -e .
 	@touch $@

@@ -11,6 +11,7 @@ from typing import Callable, Optional, Sequence, Tuple, Type
 import rclpy
 from rclpy.signals import SignalHandlerOptions
 
+from ltl_locomotion.node_help import exit_if_help_requested
 from ltl_locomotion.stop_signals import install_stop_handlers
 
 #: Exit code of a node that refused to start on invalid configuration.
@@ -22,14 +23,17 @@ def run_take_loop_node(
     build_node: Callable[[], "rclpy.node.Node"],
     startup_errors: Tuple[Type[Exception], ...],
     args: Optional[Sequence[str]] = None,
+    summary: str = "",
 ) -> int:
     """Build the node, run its take loop until a stop is requested, and return the exit code.
 
     ``build_node`` raising one of ``startup_errors`` (the project's configuration errors) is
     reported as ``NODE: cannot start: MESSAGE`` on stderr with exit code 2. The node's ``run()``
     may return an exit code of its own (the simulator does when the controller falls silent);
-    ``None`` means 0.
+    ``None`` means 0. ``--help`` before ``--ros-args`` prints ``summary`` and the node's
+    parameters and exits 0 without starting anything.
     """
+    exit_if_help_requested(node_name, summary, None if args is None else list(args)[1:])
     stop_requested = install_stop_handlers()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:

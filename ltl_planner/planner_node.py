@@ -281,9 +281,11 @@ def replan_start_from_boundary(boundary: StepBoundary) -> ReplanStart:
 def main(args=None) -> int:
     """Run the planner node until SIGINT/SIGTERM."""
     from ltl_locomotion.exceptions import LtlLocomotionError
+    from ltl_locomotion.node_help import exit_if_help_requested
     from ltl_locomotion.stop_signals import install_stop_handlers
     from ltl_planner.exceptions import LtlPlannerError
 
+    exit_if_help_requested("planner_node", __doc__, None if args is None else list(args)[1:])
     stop_requested = install_stop_handlers()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:

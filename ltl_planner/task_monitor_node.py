@@ -128,7 +128,7 @@ def main(args=None) -> int:
     from ltl_locomotion.node_main import run_take_loop_node
     from ltl_planner.exceptions import LtlPlannerError
 
-    return run_take_loop_node("task_monitor", TaskMonitorNode, (LtlPlannerError, LtlLocomotionError), args)
+    return run_take_loop_node("task_monitor", TaskMonitorNode, (LtlPlannerError, LtlLocomotionError), args, __doc__)
 
 
 if __name__ == "__main__":

@@ -458,6 +458,7 @@ def main(args=None) -> int:
         lambda: ControllerNode(build_walking_controller),
         (QpControllerError, LtlPlannerError, LtlLocomotionError),
         args,
+        __doc__,
     )
 
 

@@ -328,6 +328,7 @@ def main(args=None) -> int:
         lambda: SimNode(build_pybullet_backend),
         (LtlLocomotionError, LtlPlannerError, SimBridgeError),
         args,
+        __doc__,
     )
 
 
