@@ -31,6 +31,10 @@ class EnvironmentConfigError(ConfigError):
     """An environment file (config/environments/*.yaml) is invalid."""
 
 
+class FootholdConfigError(ConfigError):
+    """A foothold model section (ltl_planner.environment.footholds, e.g. in config/params/planner_node.yaml) is invalid."""
+
+
 class KeyframeRuleConfigError(ConfigError):
     """A keyframe rule file (config/keyframe_rules/*.yaml) is invalid."""
 

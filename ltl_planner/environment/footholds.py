@@ -1,0 +1,591 @@
+"""The robot's footholds: one model of where this biped's feet may stand, shared by planner and controller.
+
+Pure Python (no ROS). The paper's planner (Sec. V, Alg. 1 line 8) checks only its contact point
+p_k on the CoM line; the robot stands on two point feet half a step width beside that line, and
+its shanks lean over the edges it steps across. This module states the robot-level rules once;
+the planner's successor generator (both engines), the plan conversion and the controller's step
+adaptation use the same functions and numbers.
+
+API (stable; extended, never renamed):
+
+    from ltl_planner.environment.footholds import (
+        FootholdModel, FootholdCheck, Contact, LEFT, RIGHT, load_foothold_model,
+        foot_position_in_world, foothold_admissible, lateral_separation_check, swing_path_check,
+        step_contacts, step_admissible, plan_contacts, plan_footholds, check_plan)
+
+    model = FootholdModel()                                   # or load_foothold_model(path, key)
+    xy = foot_position_in_world((x, y), heading_rad, LEFT)    # LEFT = +1, RIGHT = -1 (also "left_foot")
+    check = foothold_admissible(env, xy, level_height_m, model)
+    check.ok, check.rule, check.distance_m, check.required_m, check.reason
+    contacts = step_contacts(Contact(x, y, z, heading), Contact(...))  # the robot contacts of a planner step
+    step_admissible(env, previous, from_contact, to_contact, model) -> FootholdCheck
+    plan_footholds(footsteps) -> [(contact index, side, foot (x, y), level z, heading)]
+    check_plan(env, footsteps, model) -> [FootholdCheck] of the failures (empty: every foothold admissible)
+
+Rules of one foothold (foot centre f on the level of its contact, heights in world z):
+    world_edge     f stays foot_radius_m + level_margin_m inside the world (outside is a drop).
+    obstacle       f stays obstacle_clearance_m from every obstacle box (foot and shank).
+    off_level      the terrain under f is the contact's level (|dz| <= 1e-6 m; on a ramp, the
+                   ramp's slope x the distance to the line point).
+    level_edge     f stays foot_radius_m + level_margin_m from every lower terrain (a drop edge).
+    edge_distance  f stays edge_distance_m(h) = step_down_base_m + step_down_per_drop * h (at least
+                   the level_edge distance) from every terrain h higher than its level: the riser
+                   in front of a step up, the edge stepped over on a step down, a side wall.
+Rules of a robot step (consecutive robot contacts A -> B, feet alternating):
+    crossed        in B's heading frame the landing foot is lateral_separation_min_m on its own
+                   side of the stance foot at A (checked for both foot assignments).
+    swing_obstacle the straight path of the swing foot, from its previous foothold (two contacts
+                   back) to its new one, stays obstacle_clearance_m from every obstacle box.
+
+Robot contacts of one planner step p_k -> p_k+1 (step_contacts; ltl_locomotion.robot_paced walks
+them): on one level the midpoint (position and heading interpolated at 0.5, as the conversion
+computes them) and p_k+1; a step that changes level is one robot step to p_k+1 (no contact on
+the riser). Which foot stands on which contact depends on the conversion's history, so the
+planner checks both feet at every contact and both assignments of every step.
+
+Why these numbers (docs/planner.md, ../shared/walking-diagnosis.md): the URDF's foot is a 1 cm
+sphere and its hips are 0.2 m apart; the shank's collision cylinder (radius 0.02 m) starts
+about 0.1 m above the foot and leans back 20-45 degrees at touchdown, so next to terrain h above
+the foot the shank axis is h tan(lean) closer to that edge: a lean of 26.6 degrees (tan = 0.5),
+the shank radius and 3 cm of tracking error give 0.05 + 0.5 h (0.125 m at 0.15 m, 0.20 m at
+0.30 m), the distance that fitted the measured falls and walks.
+"""
+
+import math
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import NamedTuple
+
+from ltl_planner.exceptions import FootholdConfigError
+
+# Heights closer than this are one level [m] (YAML heights are exact decimals).
+HEIGHT_TOLERANCE_M = 1e-6
+# Steepest ramp a foot may stand on [m/m] (Environment.MAX_FOOT_SLOPE, repeated to avoid a cycle).
+MAX_FOOT_SLOPE = 0.5
+LEFT, RIGHT = 1, -1
+SIDE_OF_FOOT = {"left_foot": LEFT, "right_foot": RIGHT, "left": LEFT, "right": RIGHT}
+RULES = ("world_edge", "obstacle", "off_level", "level_edge", "edge_distance", "crossed", "swing_obstacle")
+# Bucket size of the terrain-cell index [m] (a speed-up only: every bucket lists all cells that
+# any rule can reach from a foot inside it, so the answer is that of a scan over all cells).
+_BUCKET_M = 0.25
+
+
+@dataclass(frozen=True)
+class FootholdModel:
+    """Where this biped's feet may stand (module docstring: rules and why these defaults).
+
+    Attributes:
+        step_width_m: lateral distance between the feet [m]; each foot is half of it beside the
+            contact's line point, to its own side of the contact's heading.
+        foot_radius_m: radius of the foot's contact sphere [m] (URDF).
+        level_margin_m: free level around the foot's sphere before a drop edge [m].
+        step_down_base_m: edge distance to higher terrain at zero height difference [m].
+        step_down_per_drop: growth of that distance per metre of height difference [m/m].
+        lateral_separation_min_m: landing foot on its own side of the stance foot by at least this [m].
+        obstacle_clearance_m: foot centre and swing path to any obstacle box, for foot and shank [m].
+    """
+
+    step_width_m: float = 0.2
+    foot_radius_m: float = 0.01
+    level_margin_m: float = 0.07
+    step_down_base_m: float = 0.05
+    step_down_per_drop: float = 0.5
+    lateral_separation_min_m: float = 0.08
+    obstacle_clearance_m: float = 0.12
+
+    @property
+    def half_width_m(self) -> float:
+        return 0.5 * self.step_width_m
+
+    @property
+    def drop_edge_distance_m(self) -> float:
+        """Foot centre to a lower level's edge [m]."""
+        return self.foot_radius_m + self.level_margin_m
+
+    def edge_distance_m(self, height_difference_m: float) -> float:
+        """Foot centre to the edge of terrain ``height_difference_m`` above its level [m]."""
+        return max(self.drop_edge_distance_m, self.step_down_base_m + self.step_down_per_drop * height_difference_m)
+
+    def foot_position_in_world(self, line_point_xy, heading_rad: float, side) -> tuple:
+        return foot_position_in_world(line_point_xy, heading_rad, side, self)
+
+
+DEFAULT_FOOTHOLD_MODEL = FootholdModel()
+
+_FIELD_HELP = {
+    "step_width_m": ("a number of metres in (0, 1]", 1e-3, 1.0, "the robot's hips are 0.2 m apart"),
+    "foot_radius_m": ("a number of metres in [0, 0.2]", 0.0, 0.2, "the URDF's foot sphere is 0.01 m"),
+    "level_margin_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.07"),
+    "step_down_base_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.05"),
+    "step_down_per_drop": ("a number in [0, 3] (metres per metre of height difference)", 0.0, 3.0, "e.g. 0.5"),
+    "lateral_separation_min_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.08"),
+    "obstacle_clearance_m": ("a number of metres in [0, 1]", 0.0, 1.0, "e.g. 0.12"),
+}
+
+
+def foothold_model_from_mapping(mapping, path="<mapping>", key: str = "footholds") -> FootholdModel:
+    """FootholdModel from a mapping of its field names; missing fields keep the dataclass defaults.
+
+    Raises:
+        FootholdConfigError: not a mapping, an unknown key, or a value of the wrong type or range
+            (file, key, expected, value, fix).
+    """
+    names = [f.name for f in fields(FootholdModel)]
+    if mapping is None:
+        mapping = {}
+    if not isinstance(mapping, dict):
+        raise FootholdConfigError(path, key, f"a mapping of {', '.join(names)}", mapping,
+                                  "write the section as 'footholds: {step_width_m: 0.2, ...}'")
+    values = {}
+    for name, value in mapping.items():
+        if name not in names:
+            raise FootholdConfigError(path, f"{key}.{name}", f"one of {', '.join(names)}", name,
+                                      "remove or rename the key (see ltl_planner/environment/footholds.py)")
+        expected, lo, hi, hint = _FIELD_HELP[name]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= float(value) <= hi:
+            raise FootholdConfigError(path, f"{key}.{name}", expected, value, f"set a number: {hint}")
+        values[name] = float(value)
+    return FootholdModel(**values)
+
+
+def load_foothold_model(path, key: str = "footholds") -> FootholdModel:
+    """FootholdModel from the ``key`` section of the YAML file ``path`` (absent section: defaults)."""
+    from ltl_planner.yaml_reader import load_yaml_mapping  # noqa: PLC0415 (yaml_reader imports exceptions only)
+
+    data = load_yaml_mapping(Path(path), FootholdConfigError)
+    section = data
+    for part in key.split("."):
+        section = section.get(part) if isinstance(section, dict) else None
+    return foothold_model_from_mapping(section, path, key)
+
+
+@dataclass(frozen=True)
+class FootholdCheck:
+    """Answer of a foothold or robot-step check.
+
+    Attributes:
+        ok: True when every rule holds.
+        rule: the violated rule (one of RULES), "" when ok.
+        distance_m: the measured distance of that rule [m] (lateral offset for "crossed").
+        required_m: the distance the rule asks for [m].
+        reason: one sentence naming the foothold, the rule, both distances and the fix.
+    """
+
+    ok: bool
+    rule: str = ""
+    distance_m: float = math.inf
+    required_m: float = 0.0
+    reason: str = ""
+
+
+OK = FootholdCheck(True)
+
+
+class Contact(NamedTuple):
+    """A robot contact on the planner's CoM line: line point (x, y) [m], level z [m], heading [rad]."""
+
+    x: float
+    y: float
+    z: float
+    heading: float
+
+
+def _side(side) -> int:
+    if isinstance(side, str):
+        if side not in SIDE_OF_FOOT:
+            raise ValueError(f"unknown foot side {side!r}; expected one of {', '.join(SIDE_OF_FOOT)} or +1/-1")
+        return SIDE_OF_FOOT[side]
+    if side not in (LEFT, RIGHT):
+        raise ValueError(f"unknown foot side {side!r}; expected +1 (left) or -1 (right)")
+    return int(side)
+
+
+def foot_position_in_world(line_point_xy, heading_rad: float, side, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> tuple:
+    """Foot (x, y) [m] half the step width to ``side`` (LEFT +1 / RIGHT -1) of the line point, across ``heading_rad``."""
+    s = _side(side)
+    half = model.half_width_m
+    x, y = float(line_point_xy[0]), float(line_point_xy[1])
+    # The C core (_astar_core.c, foot_xy) repeats these operations in this order.
+    return (x - s * half * math.sin(heading_rad), y + s * half * math.cos(heading_rad))
+
+
+# --- terrain cells ---------------------------------------------------------------------------------
+class FootholdMap:
+    """The environment cut into cells of one surface each, indexed by bucket, for the terrain rules.
+
+    Cells: the top view cut along every level, tread and ramp edge; a cell is (x0, y0, x1, y1,
+    height, ramp index or -1), flat runs of one height merged along x. Each bucket lists, in cell
+    order, every cell within ``reach_m`` of it (the largest distance any terrain rule asks for), and
+    whether they all share one flat height (then no terrain rule can fail there).
+    """
+
+    def __init__(self, env, model: FootholdModel):
+        self.env, self.model = env, model
+        terrain = env.terrain
+        self.ramps = list(terrain.ramps)
+        self.pieces = []  # (x0, y0, x1, y1, height, ramp index or -1), highest precedence first
+        for x0, y0, x1, y1, height, ramp in terrain._compiled():
+            index = -1 if ramp is None else next(i for i, r in enumerate(self.ramps) if r is ramp)
+            self.pieces.append((x0, y0, x1, y1, 0.0 if ramp is not None else height, index))
+        self.ramp_rows = []  # start x, start y, ux, uy, start height, end height, length
+        from ltl_planner.environment.terrain import DIRECTIONS  # noqa: PLC0415 (terrain imports geometry only)
+
+        for ramp in self.ramps:
+            (ux, uy), _ = DIRECTIONS[ramp.direction]
+            self.ramp_rows.append((ramp.start_xy[0], ramp.start_xy[1], ux, uy, ramp.start_height_m,
+                                   ramp.end_height_m, ramp.length_m))
+        self.ground_height = terrain.ground_height_m
+        b = env.bounds
+        self.bounds = (b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1])
+        self.obstacles = [(o.box.min_xy[0], o.box.min_xy[1], o.box.max_xy[0], o.box.max_xy[1]) for o in env.obstacles]
+        self.cells = self._cells()
+        heights = [c[4] for c in self.cells if c[5] < 0]
+        for row in self.ramp_rows:
+            heights += [row[4], row[5]]
+        span = (max(heights) - min(heights)) if heights else 0.0
+        self.reach_m = max(model.drop_edge_distance_m, model.edge_distance_m(span)) + 1e-6
+        self._buckets()
+
+    def _cells(self) -> list:
+        x0, y0, x1, y1 = self.bounds
+        xs, ys = {x0, x1}, {y0, y1}
+        for px0, py0, px1, py1, _, _ in self.pieces:
+            for x in (px0, px1):
+                if x0 < x < x1:
+                    xs.add(x)
+            for y in (py0, py1):
+                if y0 < y < y1:
+                    ys.add(y)
+        xs, ys = sorted(xs), sorted(ys)
+        cells = []
+        for j in range(len(ys) - 1):
+            run = None
+            for i in range(len(xs) - 1):
+                cx, cy = 0.5 * (xs[i] + xs[i + 1]), 0.5 * (ys[j] + ys[j + 1])
+                height, ramp = self.surface_at(cx, cy)
+                if ramp >= 0:
+                    height = 0.0
+                if run is not None and ramp < 0 and run[5] < 0 and run[4] == height:
+                    run[2] = xs[i + 1]
+                    continue
+                if run is not None:
+                    cells.append(tuple(run))
+                run = [xs[i], ys[j], xs[i + 1], ys[j + 1], height, ramp]
+            if run is not None:
+                cells.append(tuple(run))
+        return cells
+
+    def _buckets(self) -> None:
+        x0, y0, x1, y1 = self.bounds
+        b = _BUCKET_M
+        self.nx = max(1, int(math.ceil((x1 - x0) / b)))
+        self.ny = max(1, int(math.ceil((y1 - y0) / b)))
+        r = self.reach_m
+        self.bucket_cells = []   # per bucket (i * ny + j): tuple of cell indices
+        self.bucket_uniform = []  # per bucket: True when its cells are all flat at one height
+        for i in range(self.nx):
+            bx0, bx1 = x0 + i * b - r, x0 + (i + 1) * b + r
+            for j in range(self.ny):
+                by0, by1 = y0 + j * b - r, y0 + (j + 1) * b + r
+                near = tuple(k for k, c in enumerate(self.cells)
+                             if c[0] <= bx1 and bx0 <= c[2] and c[1] <= by1 and by0 <= c[3])
+                self.bucket_cells.append(near)
+                first = self.cells[near[0]] if near else None
+                self.bucket_uniform.append(bool(near) and all(
+                    self.cells[k][5] < 0 and self.cells[k][4] == first[4] for k in near))
+
+    def ramp_height(self, index: int, x: float, y: float) -> float:
+        sx, sy, ux, uy, h0, h1, length = self.ramp_rows[index]
+        along = (x - sx) * ux + (y - sy) * uy
+        return h0 + (h1 - h0) * along / length
+
+    def surface_at(self, x: float, y: float) -> tuple:
+        """(height [m], ramp index or -1) of the walking surface at (x, y), as Terrain.height_scalar."""
+        for px0, py0, px1, py1, height, ramp in self.pieces:
+            if px0 <= x <= px1 and py0 <= y <= py1:
+                return (height, -1) if ramp < 0 else (self.ramp_height(ramp, x, y), ramp)
+        return self.ground_height, -1
+
+    def bucket_of(self, x: float, y: float) -> int:
+        i = int((x - self.bounds[0]) / _BUCKET_M)
+        j = int((y - self.bounds[1]) / _BUCKET_M)
+        i = min(max(i, 0), self.nx - 1)
+        j = min(max(j, 0), self.ny - 1)
+        return i * self.ny + j
+
+
+def foothold_map(env, model: FootholdModel) -> FootholdMap:
+    """The FootholdMap of (env, model), built once and kept on the environment object."""
+    cache = env.__dict__.setdefault("_foothold_maps", {})
+    found = cache.get(model)
+    if found is None:
+        found = cache[model] = FootholdMap(env, model)
+    return found
+
+
+def _point_box_distance(x: float, y: float, x0: float, y0: float, x1: float, y1: float) -> float:
+    dx = x0 - x
+    if x - x1 > dx:
+        dx = x - x1
+    if dx < 0.0:
+        dx = 0.0
+    dy = y0 - y
+    if y - y1 > dy:
+        dy = y - y1
+    if dy < 0.0:
+        dy = 0.0
+    return math.sqrt(dx * dx + dy * dy)
+
+
+def _fail(rule: str, distance_m: float, required_m: float, text: str) -> FootholdCheck:
+    return FootholdCheck(False, rule, distance_m, required_m, text)
+
+
+def _xy(x: float, y: float) -> str:
+    return f"({x:.3f}, {y:.3f})"
+
+
+def foothold_admissible(env, foothold_in_world_xy, level_height_m: float,
+                        model: FootholdModel = DEFAULT_FOOTHOLD_MODEL, line_point_xy=None) -> FootholdCheck:
+    """Whether a foot may stand at ``foothold_in_world_xy`` on the level ``level_height_m`` (rules in the module docstring).
+
+    ``line_point_xy``: the contact's line point, only for the slope allowance of off_level on ramps
+    (default: the foothold itself, i.e. no allowance).
+    """
+    fm = foothold_map(env, model)
+    x, y = float(foothold_in_world_xy[0]), float(foothold_in_world_xy[1])
+    where = _xy(x, y)
+    x0, y0, x1, y1 = fm.bounds
+    edge = min(x - x0, x1 - x, y - y0, y1 - y)
+    need = model.drop_edge_distance_m
+    if not edge >= need:
+        return _fail("world_edge", edge, need, f"foothold {where} is {edge:.3f} m from the world's edge; the rule "
+                     f"world_edge needs >= {need:.3f} m (foot radius + level margin): plan away from it or enlarge 'world'")
+    for k, (ox0, oy0, ox1, oy1) in enumerate(fm.obstacles):
+        d = _point_box_distance(x, y, ox0, oy0, ox1, oy1)
+        if d < model.obstacle_clearance_m:
+            name = env.obstacles[k].name
+            return _fail("obstacle", d, model.obstacle_clearance_m, f"foothold {where} is {d:.3f} m from obstacle "
+                         f"'{name}'; the rule obstacle needs >= {model.obstacle_clearance_m:.3f} m (foot and shank "
+                         "clearance): keep the feet away from it or move the obstacle")
+    height, ramp = fm.surface_at(x, y)
+    allowance = HEIGHT_TOLERANCE_M
+    if ramp >= 0 and line_point_xy is not None:
+        allowance += MAX_FOOT_SLOPE * math.hypot(x - float(line_point_xy[0]), y - float(line_point_xy[1]))
+    if abs(height - level_height_m) > allowance:
+        return _fail("off_level", abs(height - level_height_m), allowance, f"foothold {where} stands on terrain at "
+                     f"{height:.3f} m, not on its contact's level {level_height_m:.3f} m; the rule off_level needs both "
+                     "feet on the contact's level: move the contact away from the level's edge or widen the level")
+    bucket = fm.bucket_of(x, y)
+    if fm.bucket_uniform[bucket]:
+        return OK
+    for k in fm.bucket_cells[bucket]:
+        cx0, cy0, cx1, cy1, ch, cramp = fm.cells[k]
+        if ramp >= 0 and cramp == ramp:
+            continue  # one continuous surface
+        d = _point_box_distance(x, y, cx0, cy0, cx1, cy1)
+        if cramp >= 0:
+            nx = cx0 if x < cx0 else (cx1 if x > cx1 else x)
+            ny = cy0 if y < cy0 else (cy1 if y > cy1 else y)
+            ch = fm.ramp_height(cramp, nx, ny)
+        dh = ch - height
+        if dh < -HEIGHT_TOLERANCE_M:
+            if d < need:
+                return _fail("level_edge", d, need, f"foothold {where} is {d:.3f} m from the edge of its level "
+                             f"(a drop of {-dh:.3f} m); the rule level_edge needs >= {need:.3f} m (foot radius + level "
+                             "margin): place the contact further inside the level or widen it")
+        elif dh > HEIGHT_TOLERANCE_M:
+            required = model.edge_distance_m(dh)
+            if d < required:
+                return _fail("edge_distance", d, required, f"foothold {where} is {d:.3f} m from the edge of terrain "
+                             f"{dh:.3f} m higher; the rule edge_distance needs >= {required:.3f} m "
+                             f"({model.step_down_base_m:g} + {model.step_down_per_drop:g} x {dh:.3f}, the shank's room): "
+                             "land further from that riser or give the stairs longer treads or a landing")
+    return OK
+
+
+def lateral_separation_check(stance_in_world_xy, landing_in_world_xy, landing_heading_rad: float, landing_side,
+                             model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
+    """Rule crossed: in the landing heading's frame the landing foot is on its own side of the stance foot."""
+    s = _side(landing_side)
+    dx = float(landing_in_world_xy[0]) - float(stance_in_world_xy[0])
+    dy = float(landing_in_world_xy[1]) - float(stance_in_world_xy[1])
+    lateral = s * (math.cos(landing_heading_rad) * dy - math.sin(landing_heading_rad) * dx)
+    if lateral < model.lateral_separation_min_m:
+        foot = "left" if s == LEFT else "right"
+        return _fail("crossed", lateral, model.lateral_separation_min_m,
+                     f"{foot} foot landing at {_xy(float(landing_in_world_xy[0]), float(landing_in_world_xy[1]))} is "
+                     f"{lateral:.3f} m to its side of the stance foot at {_xy(float(stance_in_world_xy[0]), float(stance_in_world_xy[1]))} "
+                     f"in the landing heading's frame; the rule crossed needs >= {model.lateral_separation_min_m:.3f} m: "
+                     "turn less on this step or make it shorter")
+    return OK
+
+
+def _segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1) -> bool:
+    # Liang-Barsky clip of the segment a + t (b - a), t in [0, 1], against the closed box.
+    t_lo, t_hi = 0.0, 1.0
+    for origin, direction, lo, hi in ((ax, bx - ax, x0, x1), (ay, by - ay, y0, y1)):
+        if direction == 0.0:
+            if origin < lo or origin > hi:
+                return False
+            continue
+        ta, tb = (lo - origin) / direction, (hi - origin) / direction
+        if ta > tb:
+            ta, tb = tb, ta
+        if ta > t_lo:
+            t_lo = ta
+        if tb < t_hi:
+            t_hi = tb
+        if t_lo > t_hi:
+            return False
+    return True
+
+
+def _point_segment_distance(px, py, ax, ay, bx, by) -> float:
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0
+    if length2 > 0.0:
+        t = ((px - ax) * dx + (py - ay) * dy) / length2
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+    ex, ey = ax + t * dx - px, ay + t * dy - py
+    return math.sqrt(ex * ex + ey * ey)
+
+
+def segment_box_distance(ax, ay, bx, by, x0, y0, x1, y1) -> float:
+    """Distance [m] from segment a-b to a closed axis box (0 when they meet): for disjoint convex
+    sets in the plane the minimum is reached at a vertex of one of them."""
+    if _segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1):
+        return 0.0
+    d = _point_box_distance(ax, ay, x0, y0, x1, y1)
+    e = _point_box_distance(bx, by, x0, y0, x1, y1)
+    if e < d:
+        d = e
+    for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1)):
+        e = _point_segment_distance(cx, cy, ax, ay, bx, by)
+        if e < d:
+            d = e
+    return d
+
+
+def swing_path_check(env, start_in_world_xy, end_in_world_xy, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
+    """Rule swing_obstacle: the straight top-view path of a swing foot keeps obstacle_clearance_m from every obstacle."""
+    fm = foothold_map(env, model)
+    ax, ay = float(start_in_world_xy[0]), float(start_in_world_xy[1])
+    bx, by = float(end_in_world_xy[0]), float(end_in_world_xy[1])
+    for k, (ox0, oy0, ox1, oy1) in enumerate(fm.obstacles):
+        d = segment_box_distance(ax, ay, bx, by, ox0, oy0, ox1, oy1)
+        if d < model.obstacle_clearance_m:
+            return _fail("swing_obstacle", d, model.obstacle_clearance_m,
+                         f"swing {_xy(ax, ay)} -> {_xy(bx, by)} passes {d:.3f} m from obstacle '{env.obstacles[k].name}'; "
+                         f"the rule swing_obstacle needs >= {model.obstacle_clearance_m:.3f} m: keep the path away from it")
+    return OK
+
+
+# --- robot steps -----------------------------------------------------------------------------------
+def changes_level(a: Contact, b: Contact) -> bool:
+    """True when the planner step a -> b goes to another level (a stair, a drop)."""
+    return abs(a.z - b.z) > HEIGHT_TOLERANCE_M
+
+
+def step_contacts(from_contact: Contact, to_contact: Contact) -> tuple:
+    """The robot contacts after ``from_contact`` that walk the planner step to ``to_contact``.
+
+    One level: the midpoint (a + 0.5 (b - a) in x, y, z and heading, the conversion's arithmetic)
+    and ``to_contact``; a level change: ``to_contact`` only (no contact fits on a 0.6 m stair run
+    between two risers with the edge distances above).
+    """
+    a, b = from_contact, to_contact
+    if changes_level(a, b):
+        return (Contact(*b),)
+    mid = Contact(a.x + 0.5 * (b.x - a.x), a.y + 0.5 * (b.y - a.y), a.z + 0.5 * (b.z - a.z),
+                  a.heading + 0.5 * (b.heading - a.heading))
+    return (mid, Contact(*b))
+
+
+def previous_contact(before: Contact, from_contact: Contact) -> Contact:
+    """The robot contact just before ``from_contact``, given the planner contact ``before`` it."""
+    return step_contacts(before, from_contact)[-2] if not changes_level(before, from_contact) else Contact(*before)
+
+
+def _foot(c: Contact, side: int, half: float) -> tuple:
+    return (c.x - side * half * math.sin(c.heading), c.y + side * half * math.cos(c.heading))
+
+
+def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: Contact,
+                    model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
+    """Every rule for the robot footholds of the planner step from_contact -> to_contact (Alg. 1 line 8 for feet).
+
+    ``previous``: the robot contact before ``from_contact`` (``previous_contact``), or None at the
+    plan's start (both feet stand beside p_0). Checks, for each robot contact of the step, both feet
+    (foothold rules), both foot assignments of each robot step (crossed), and both swing paths
+    (swing_obstacle). The search (successors.py, _astar_core.c) evaluates the same rules.
+    """
+    a = Contact(*from_contact)
+    contacts = step_contacts(a, Contact(*to_contact))
+    prev = a if previous is None else Contact(*previous)
+    half = model.half_width_m
+    for c in contacts:
+        for side in (LEFT, RIGHT):
+            check = foothold_admissible(env, _foot(c, side, half), c.z, model, (c.x, c.y))
+            if not check.ok:
+                return check
+    stance = a
+    for c in contacts:
+        for side in (LEFT, RIGHT):
+            check = lateral_separation_check(_foot(stance, -side, half), _foot(c, side, half), c.heading, side, model)
+            if not check.ok:
+                return check
+        stance = c
+    # The foot landing on contacts[i] swung from the contact two robot steps before it.
+    line = (prev, a, *contacts)
+    for i in range(2, len(line)):
+        for side in (LEFT, RIGHT):
+            check = swing_path_check(env, _foot(line[i - 2], side, half), _foot(line[i], side, half), model)
+            if not check.ok:
+                return check
+    return OK
+
+
+def start_admissible(env, start: Contact, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
+    """Both feet of the plan's start contact p_0."""
+    c = Contact(*start)
+    for side in (LEFT, RIGHT):
+        check = foothold_admissible(env, _foot(c, side, model.half_width_m), c.z, model, (c.x, c.y))
+        if not check.ok:
+            return check
+    return OK
+
+
+def plan_contacts(footsteps) -> list:
+    """The robot contact line of a plan's p_0 .. p_K [(x, y, z, heading)]: p_0 then step_contacts of each step."""
+    points = [Contact(*map(float, p)) for p in footsteps]
+    line = points[:1]
+    for a, b in zip(points[:-1], points[1:]):
+        line.extend(step_contacts(a, b))
+    return line
+
+
+def plan_footholds(footsteps, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> list:
+    """[(contact index, side, foot (x, y), level z, heading)] of both feet at every robot contact of the plan."""
+    out = []
+    for i, c in enumerate(plan_contacts(footsteps)):
+        for side in (LEFT, RIGHT):
+            out.append((i, side, _foot(c, side, model.half_width_m), c.z, c.heading))
+    return out
+
+
+def check_plan(env, footsteps, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> list:
+    """[FootholdCheck] of every failing start or step check of a plan's p_0 .. p_K (empty: all admissible)."""
+    points = [Contact(*map(float, p)) for p in footsteps]
+    failures = []
+    if points:
+        check = start_admissible(env, points[0], model)
+        if not check.ok:
+            failures.append(check)
+    for k in range(1, len(points)):
+        previous = None if k == 1 else previous_contact(points[k - 2], points[k - 1])
+        check = step_admissible(env, previous, points[k - 1], points[k], model)
+        if not check.ok:
+            failures.append(check)
+    return failures

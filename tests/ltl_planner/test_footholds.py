@@ -1,0 +1,165 @@
+"""The robot's foothold model (ltl_planner/environment/footholds.py) on hand-made cases."""
+
+import math
+import textwrap
+
+import pytest
+
+from ltl_planner.environment import Environment
+from ltl_planner.environment.footholds import (
+    LEFT, RIGHT, Contact, FootholdModel, check_plan, foot_position_in_world, foothold_admissible,
+    foothold_model_from_mapping, lateral_separation_check, load_foothold_model, plan_contacts, plan_footholds,
+    segment_box_distance, step_admissible, step_contacts, swing_path_check,
+)
+from ltl_planner.exceptions import FootholdConfigError
+
+# Stairs up along +x: ground 0, tread 1 (0.15) x in [2, 2.6], tread 2 (0.30) x in [2.6, 3.2], then a
+# 0.45 level; the stairs are 1.0 m wide (y in [1.5, 2.5]) with ground beside them; a box obstacle.
+STAIRS = """
+    name: stairs
+    world: {min: [0, 0], max: [6, 4]}
+    propositions: [red]
+    start: {position: [0.5, 2.0], heading: 0.0}
+    terrain:
+      ground: {height: 0.0, action: gd}
+      levels:
+        - {name: upper, action: ul, height: 0.45, box: {min: [3.2, 0.0], max: [6.0, 4.0]}}
+      stairs:
+        - {name: steps, start: [2.0, 2.0], direction: "+x", count: 2, rise: 0.15, run: 0.6, width: 1.0,
+           base_height: 0.0, action: st, approach: 0.6}
+    regions:
+      - {prop: red, box: {min: [4.0, 1.0], max: [5.0, 2.0]}}
+    obstacles:
+      - {name: crate, box: {min: [1.0, 0.2], max: [1.4, 0.6]}, height: 0.6}
+"""
+MODEL = FootholdModel()
+
+
+@pytest.fixture(scope="module")
+def stairs(tmp_path_factory):
+    path = tmp_path_factory.mktemp("world") / "stairs.yaml"
+    path.write_text(textwrap.dedent(STAIRS))
+    return Environment.from_yaml(path)
+
+
+def test_feet_stand_half_the_step_width_to_their_side_of_the_line_point():
+    assert foot_position_in_world((1.0, 2.0), 0.0, LEFT) == pytest.approx((1.0, 2.1))
+    assert foot_position_in_world((1.0, 2.0), 0.0, "right_foot") == pytest.approx((1.0, 1.9))
+    x, y = foot_position_in_world((0.0, 0.0), math.pi / 2, LEFT)
+    assert (x, y) == pytest.approx((-0.1, 0.0))
+    with pytest.raises(ValueError, match="unknown foot side 'middle'"):
+        foot_position_in_world((0, 0), 0.0, "middle")
+
+
+def test_edge_distance_grows_with_the_height_difference():
+    assert MODEL.edge_distance_m(0.15) == pytest.approx(0.125)
+    assert MODEL.edge_distance_m(0.30) == pytest.approx(0.20)
+    assert MODEL.edge_distance_m(0.0) == pytest.approx(MODEL.drop_edge_distance_m)  # never below the level margin
+
+
+def test_riser_in_front_of_a_foot_needs_the_edge_distance(stairs):
+    # Ground foot 0.10 m before the 0.15 m riser at x = 2.0: needs 0.125 m.
+    check = foothold_admissible(stairs, (1.9, 2.0), 0.0, MODEL)
+    assert not check.ok and check.rule == "edge_distance"
+    assert check.distance_m == pytest.approx(0.10) and check.required_m == pytest.approx(0.125)
+    assert "0.100 m from the edge of terrain 0.150 m higher" in check.reason
+    assert "needs >= 0.125 m" in check.reason
+    assert foothold_admissible(stairs, (1.87, 2.0), 0.0, MODEL).ok
+    # On tread 1, 0.15 m before tread 2's riser: fine; 0.10 m: not.
+    assert foothold_admissible(stairs, (2.45, 2.0), 0.15, MODEL).ok
+    assert foothold_admissible(stairs, (2.5, 2.0), 0.15, MODEL).rule == "edge_distance"
+
+
+def test_step_down_lands_far_enough_from_the_edge_it_stepped_over(stairs):
+    # Landing on the ground beside the stairs' side, 0.15 m from tread 2 (0.30 m higher): needs 0.20 m.
+    check = foothold_admissible(stairs, (2.9, 1.35), 0.0, MODEL)
+    assert not check.ok and check.rule == "edge_distance" and check.required_m == pytest.approx(0.20)
+    assert foothold_admissible(stairs, (2.9, 1.29), 0.0, MODEL).ok
+
+
+def test_side_drop_needs_the_level_margin(stairs):
+    # On tread 1, 0.05 m from its side (ground 0.15 m lower).
+    check = foothold_admissible(stairs, (2.3, 1.55), 0.15, MODEL)
+    assert not check.ok and check.rule == "level_edge"
+    assert check.distance_m == pytest.approx(0.05) and check.required_m == pytest.approx(0.08)
+    assert "0.050 m from the edge of its level (a drop of 0.150 m)" in check.reason
+    assert "needs >= 0.080 m" in check.reason
+    assert foothold_admissible(stairs, (2.3, 1.59), 0.15, MODEL).ok
+
+
+def test_a_foot_off_its_contact_level_is_named(stairs):
+    check = foothold_admissible(stairs, (2.3, 1.45), 0.15, MODEL)
+    assert check.rule == "off_level" and "stands on terrain at 0.000 m, not on its contact's level 0.150 m" in check.reason
+
+
+def test_obstacle_and_world_edge(stairs):
+    check = foothold_admissible(stairs, (1.2, 0.7), 0.0, MODEL)
+    assert check.rule == "obstacle" and "0.100 m from obstacle 'crate'" in check.reason
+    assert check.required_m == pytest.approx(0.12)
+    check = foothold_admissible(stairs, (0.05, 2.0), 0.0, MODEL)
+    assert check.rule == "world_edge" and "0.050 m from the world's edge" in check.reason
+
+
+def test_crossed_step_is_rejected_with_its_lateral_offset():
+    # Right stance foot at (0, -0.1); the left foot lands 0.6 m ahead on a line turned 0.3 rad left.
+    landing = foot_position_in_world((0.6, 0.0), 0.3, LEFT)
+    check = lateral_separation_check((0.0, -0.1), landing, 0.3, LEFT, MODEL)
+    assert not check.ok and check.rule == "crossed"
+    assert check.distance_m == pytest.approx(-0.6 * math.sin(0.3) + 0.1 + 0.1 * math.cos(0.3), abs=1e-9)
+    assert "in the landing heading's frame; the rule crossed needs >= 0.080 m" in check.reason
+    assert lateral_separation_check((0.0, -0.1), (0.3, 0.1), 0.0, LEFT, MODEL).ok
+    # A truly crossed step: the right foot lands left of the left stance foot.
+    check = lateral_separation_check((0.0, 0.1), (0.3, 0.15), 0.0, RIGHT, MODEL)
+    assert check.rule == "crossed" and check.distance_m == pytest.approx(-0.05)
+
+
+def test_turning_stair_step_fails_for_one_foot_and_a_straight_one_passes(stairs):
+    a = Contact(1.6, 2.0, 0.0, 0.0)
+    straight = Contact(2.2, 2.0, 0.15, 0.0)
+    assert step_contacts(a, straight) == (straight,)  # a level change is one robot step
+    assert step_admissible(stairs, None, a, straight, MODEL).ok
+    turning = Contact(2.2, 2.0, 0.15, 0.3)
+    check = step_admissible(stairs, None, a, turning, MODEL)
+    assert not check.ok and check.rule == "crossed"
+
+
+def test_one_level_step_is_split_at_its_midpoint_and_turns_safely(stairs):
+    a, b = Contact(0.5, 2.0, 0.0, 0.0), Contact(1.1, 2.0, 0.0, 0.3)
+    mid, end = step_contacts(a, b)
+    assert (mid.x, mid.y, mid.z, mid.heading) == pytest.approx((0.8, 2.0, 0.0, 0.15))
+    assert end == b
+    assert step_admissible(stairs, None, a, b, MODEL).ok
+
+
+def test_swing_path_clears_obstacles(stairs):
+    assert segment_box_distance(0.0, 0.0, 2.0, 0.0, 0.5, 0.1, 1.0, 0.5) == pytest.approx(0.1)
+    assert segment_box_distance(0.0, 0.0, 2.0, 2.0, 0.5, 0.1, 1.0, 0.5) == 0.0
+    check = swing_path_check(stairs, (0.8, 0.7), (1.6, 0.7), MODEL)
+    assert check.rule == "swing_obstacle" and check.distance_m == pytest.approx(0.1)
+    assert "passes 0.100 m from obstacle 'crate'; the rule swing_obstacle needs >= 0.120 m" in check.reason
+    assert swing_path_check(stairs, (0.8, 0.75), (1.6, 0.75), MODEL).ok
+
+
+def test_plan_footholds_cover_both_feet_at_every_robot_contact(stairs):
+    footsteps = [(0.5, 2.0, 0.0, 0.0), (1.0, 2.0, 0.0, 0.0), (1.5, 2.0, 0.0, 0.0)]
+    contacts = plan_contacts(footsteps)
+    assert len(contacts) == 5
+    assert len(plan_footholds(footsteps, MODEL)) == 10
+    assert check_plan(stairs, footsteps, MODEL) == []
+    bad = footsteps + [(1.9, 2.0, 0.0, 0.0)]
+    failures = check_plan(stairs, bad, MODEL)
+    assert [f.rule for f in failures] == ["edge_distance"]
+
+
+def test_model_settings_are_validated_with_file_key_and_fix(tmp_path):
+    assert foothold_model_from_mapping({"level_margin_m": 0.1}).level_margin_m == 0.1
+    assert foothold_model_from_mapping(None) == FootholdModel()
+    with pytest.raises(FootholdConfigError) as error:
+        foothold_model_from_mapping({"step_width": 0.2}, "p.yaml")
+    assert "p.yaml: key 'footholds.step_width': expected one of step_width_m" in str(error.value)
+    with pytest.raises(FootholdConfigError) as error:
+        foothold_model_from_mapping({"level_margin_m": "wide"}, "p.yaml")
+    assert "key 'footholds.level_margin_m': expected a number of metres in [0, 0.5], got 'wide'" in str(error.value)
+    path = tmp_path / "params.yaml"
+    path.write_text("node:\n  footholds: {obstacle_clearance_m: 0.15}\n")
+    assert load_foothold_model(path, "node.footholds").obstacle_clearance_m == 0.15
