@@ -6,6 +6,7 @@ lift-off height to the apex and down to the touchdown height (zero vertical velo
 at the apex and at t_{k+1}).
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -114,6 +115,162 @@ def swing_sample_timed(
         span = (1.0 - apex_phase) * duration_s
         position[2], velocity[2], acceleration[2] = _hermite_descent(
             (phase - apex_phase) / (1.0 - apex_phase), apex, target_in_world[2], touchdown_speed_m_s, span
+        )
+    else:
+        position[2] = target_in_world[2] - touchdown_speed_m_s * (elapsed_s - duration_s)
+        velocity[2], acceleration[2] = -touchdown_speed_m_s, 0.0
+    return SwingSample(position, velocity, acceleration)
+
+
+# ---------------------------------------------------------------------- terrain-aware swing
+
+
+@dataclass(frozen=True)
+class SwingTerrainSettings:
+    """How a swing clears the terrain under its path (lengths [m], phases of the swing [-]).
+
+    pad_m: radius around the foot centre that must clear the terrain (foot sphere and the
+    shank above it). apex_margin_m: the apex stands this far above the highest padded terrain
+    under the path (foot sphere bottom). riser_distance_m / late_start_phase: when terrain higher
+    than the lift-off lies within riser_distance_m along the path, the foot only lifts until
+    late_start_phase before it moves forward. descent_past_m: the descent starts once the foot is
+    this far past the last path point whose padded terrain is higher than the target.
+    max_descent_phase: the descent starts no later than this (IHMC's CollisionFreeSwingCalculator
+    keeps the foot high until 85 % of the path). sample_spacing_m: spacing of the terrain samples
+    along the path. level_tolerance_m: terrain within this of a level counts as that level.
+    """
+
+    pad_m: float = 0.05
+    apex_margin_m: float = 0.05
+    riser_distance_m: float = 0.2
+    late_start_phase: float = 0.25
+    descent_past_m: float = 0.04
+    max_descent_phase: float = 0.85
+    sample_spacing_m: float = 0.02
+    level_tolerance_m: float = 0.005
+
+
+@dataclass(frozen=True)
+class SwingShape:
+    """Timing and height of one swing in phase φ in [0, 1] of the swing.
+
+    apex_z_in_world_m: apex height of the foot centre [m]. rise_end_phase: the apex is reached at
+    this phase. horizontal_start_phase / horizontal_end_phase: the horizontal profile runs between
+    these phases. descent_start_phase: the foot leaves the apex at this phase.
+    """
+
+    apex_z_in_world_m: float
+    rise_end_phase: float
+    horizontal_start_phase: float
+    horizontal_end_phase: float
+    descent_start_phase: float
+
+
+def padded_terrain_height_m(terrain_height_m: Callable[[float, float], float], x: float, y: float, pad_m: float) -> float:
+    """Highest terrain [m] at (x, y) and on a ring of eight points ``pad_m`` around it."""
+    best = terrain_height_m(x, y)
+    if pad_m <= 0.0:
+        return best
+    for dx, dy in _RING:
+        best = max(best, terrain_height_m(x + pad_m * dx, y + pad_m * dy))
+    return best
+
+
+_RING = tuple((float(np.cos(a)), float(np.sin(a))) for a in np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False))
+
+
+def _path_profile(start: np.ndarray, target: np.ndarray, terrain_height_m, settings: SwingTerrainSettings):
+    """(path fractions, padded terrain heights [m]) at ``sample_spacing_m`` along start -> target (xy)."""
+    length = float(np.hypot(target[0] - start[0], target[1] - start[1]))
+    count = max(int(np.ceil(length / settings.sample_spacing_m)), 1) + 1
+    fractions = np.linspace(0.0, 1.0, count)
+    heights = np.array([
+        padded_terrain_height_m(terrain_height_m, float(start[0] + f * (target[0] - start[0])),
+                                float(start[1] + f * (target[1] - start[1])), settings.pad_m)
+        for f in fractions
+    ])
+    return fractions, heights, length
+
+
+def _phase_of_progress(progress: float, start_phase: float, end_phase: float) -> float:
+    """Swing phase at which the constant-acceleration horizontal profile has covered ``progress``."""
+    progress = min(max(progress, 0.0), 1.0)
+    u = np.sqrt(progress / 2.0) if progress < 0.5 else 1.0 - np.sqrt((1.0 - progress) / 2.0)
+    return float(start_phase + u * (end_phase - start_phase))
+
+
+def plan_swing_shape(
+    start_in_world: np.ndarray,
+    target_in_world: np.ndarray,
+    terrain_height_m: Callable[[float, float], float],
+    settings: SwingTerrainSettings,
+    clearance_m: float,
+    foot_radius_m: float,
+    rise_end_phase: float = 0.45,
+    horizontal_end_phase: float = 0.85,
+    horizontal_start_phase: float | None = None,
+) -> SwingShape:
+    """The swing's apex and timing that keep its padded path clear of the terrain (settings' docstring).
+
+    The apex is the higher of ``clearance_m`` above the higher end and ``apex_margin_m`` above the
+    highest padded terrain under the straight path (foot centres: one ``foot_radius_m`` higher).
+    ``horizontal_start_phase`` given: kept (a swing under way must not jump back); None: decided
+    from the risers near the lift-off.
+    """
+    fractions, heights, length = _path_profile(start_in_world, target_in_world, terrain_height_m, settings)
+    apex = max(max(start_in_world[2], target_in_world[2]) + clearance_m,
+               float(np.max(heights)) + foot_radius_m + settings.apex_margin_m)
+    if horizontal_start_phase is None:
+        near = fractions * length <= settings.riser_distance_m
+        riser = np.any(heights[near] > start_in_world[2] - foot_radius_m + settings.level_tolerance_m)
+        horizontal_start_phase = settings.late_start_phase if riser else 0.0
+    higher = np.nonzero(heights > target_in_world[2] - foot_radius_m + settings.level_tolerance_m)[0]
+    descent = rise_end_phase
+    if higher.size and length > 0.0:
+        clear = fractions[higher[-1]] + settings.descent_past_m / length
+        descent = max(descent, _phase_of_progress(clear, horizontal_start_phase, horizontal_end_phase))
+    descent = min(descent, max(settings.max_descent_phase, rise_end_phase))
+    return SwingShape(apex, rise_end_phase, horizontal_start_phase, horizontal_end_phase, descent)
+
+
+def swing_sample_shaped(
+    start_in_world: np.ndarray,
+    target_in_world: np.ndarray,
+    elapsed_s: float,
+    duration_s: float,
+    shape: SwingShape,
+    touchdown_speed_m_s: float = 0.3,
+) -> SwingSample:
+    """Swing reference of ``shape`` (as swing_sample_timed, with a hold at the apex).
+
+    Horizontal: the constant-acceleration profile between the shape's horizontal phases. Vertical:
+    a constant-acceleration rise to the apex, a hold until ``descent_start_phase``, then a cubic
+    descent reaching the target height at ``duration_s`` moving down at ``touchdown_speed_m_s``;
+    past ``duration_s`` the reference keeps descending at that speed until contact is detected.
+    """
+    phase = elapsed_s / duration_s
+    h0, h1 = shape.horizontal_start_phase, shape.horizontal_end_phase
+    horizontal = min(max((phase - h0) / (h1 - h0), 0.0), 1.0)
+    s, ds, dds = _bang_bang(horizontal)
+    rate = 1.0 / ((h1 - h0) * duration_s)
+    delta = target_in_world - start_in_world
+    position = start_in_world + s * delta
+    moving = phase >= h0 and horizontal < 1.0
+    velocity = ds * rate * delta if moving else np.zeros(3)
+    acceleration = dds * rate * rate * delta if moving else np.zeros(3)
+    apex = shape.apex_z_in_world_m
+    if phase < shape.rise_end_phase:
+        rise_rate = 1.0 / (shape.rise_end_phase * duration_s)
+        sz, dsz, ddsz = _bang_bang(max(phase, 0.0) / shape.rise_end_phase)
+        z0 = start_in_world[2]
+        position[2], velocity[2], acceleration[2] = z0 + sz * (apex - z0), dsz * rise_rate * (apex - z0), ddsz * rise_rate**2 * (apex - z0)
+    elif phase < shape.descent_start_phase:
+        position[2], velocity[2], acceleration[2] = apex, 0.0, 0.0
+    elif phase <= 1.0:
+        span = (1.0 - shape.descent_start_phase) * duration_s
+        position[2], velocity[2], acceleration[2] = _hermite_descent(
+            (phase - shape.descent_start_phase) / (1.0 - shape.descent_start_phase), apex, target_in_world[2],
+            touchdown_speed_m_s, span,
         )
     else:
         position[2] = target_in_world[2] - touchdown_speed_m_s * (elapsed_s - duration_s)

@@ -22,18 +22,18 @@ the torque limits; zero torque when the measured state is not finite. Never NaN.
 """
 
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
 
 from qp_controller import diagnostics as diag
 from qp_controller.build import build_qp
+from qp_controller.controller_config import FOOT_RADIUS_M, ControllerConfig
 from qp_controller.diagnostics import ControllerDiagnostics
 from qp_controller.exceptions import PlanError, StateError
 from qp_controller.foot_placement import (
     GRAVITY_M_S2,
-    PlacementLimits,
     angular_momentum_velocity,
     bisect_step_length,
     clamp_to_reach,
@@ -43,77 +43,16 @@ from qp_controller.foot_placement import (
     omega,
     predict_dcm,
 )
+from qp_controller.gait.step_swing import StepSwing
 from qp_controller.model_terms import ModelTerms, compute_model_terms, state_from_observation
 from qp_controller.plan import FEET, Footstep, WalkingPlan
 from qp_controller.plan_replacement import PlanSwitch, StepBoundary
-from qp_controller.references import QpWeights, TaskReferences
+from qp_controller.references import TaskReferences
 from qp_controller.robot_model import RobotModel
-from qp_controller.solve import ProxQpSolver, SolverSettings, solve_qp
-from qp_controller.swing_trajectory import swing_sample_timed
+from qp_controller.solve import ProxQpSolver, solve_qp
 from sim_bridge.observation import Observation
 
 _WALKING_PHASES = (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT)
-
-
-#: Radius of the sphere feet (config/robot/biped.urdf): foot targets are sphere centres [m].
-FOOT_RADIUS_M = 0.01
-
-
-@dataclass(frozen=True)
-class ControllerConfig:
-    """Gains [1/s^2, 1/s], timing and limits of the walking controller."""
-
-    weights: QpWeights = field(default_factory=QpWeights)
-    # No wall-clock guard: a result must not depend on how busy the machine is (iteration caps only,
-    # SolverSettings' 25 x 10, sized from every QP of flat10, stairs4 and turns30 walks; the old override of
-    # 300 outer iterations let one infeasible tick run 6300 inner iterations).
-    solver: SolverSettings = field(default_factory=lambda: SolverSettings(wall_clock_guard_s=float("inf")))
-    placement: PlacementLimits = field(default_factory=PlacementLimits)
-    stop_ticks: int = 10
-    friction_coefficient: float = 0.8
-    com_height_kp: float = 100.0
-    com_height_kd: float = 20.0
-    # Fraction of the next foothold's level change the CoM height reference takes during the stance.
-    com_level_anticipation: float = 0.0
-    dcm_gain: float = 3.0
-    swing_kp: float = 600.0
-    swing_kd: float = 50.0
-    swing_clearance_m: float = 0.08
-    # Swing apex above the higher end when the target is lower than the lift-off (None: as above).
-    swing_clearance_down_m: float | None = None
-    swing_target_freeze_phase: float = 0.8
-    touchdown_min_phase: float = 0.7
-    touchdown_sink_m: float = 0.0
-    touchdown_speed_m_s: float = 0.3
-    swing_apex_phase: float = 0.45
-    swing_horizontal_end_phase: float = 0.85
-    base_kp: float = 150.0
-    base_kd: float = 25.0
-    base_yaw_kp: float = 10.0
-    base_yaw_kd: float = 4.0
-    posture_kp: float = 50.0
-    posture_kd: float = 10.0
-    knee_posture_rad: float = 0.6
-    safe_kp: float = 150.0
-    safe_kd: float = 8.0
-    time_step_s: float = 1e-3
-    use_angular_momentum: bool = True
-    adapt_step_timing: bool = True
-    relative_placement: bool = False
-    balance_steps: int = 12
-    step_double_support_s: float = 0.0
-    stance_hip_yaw_posture: bool = True
-    # In the inter-step double support the two contacts can exert a yaw moment: weight yaw up.
-    double_support_base_orientation_weights: tuple[float, float, float] = (1e5, 1e5, 1e5)
-    balance_step_duration_s: float = 0.4
-    placement_integral_gain: float = 0.0
-    prediction_bias_rate: float = 0.5
-    prediction_bias_max_m: float = 0.05
-    placement_integral_max_m: float = 0.3
-    timing_clamp_tolerance_m: float = 0.01
-    min_step_duration_s: float = 0.3
-    min_remaining_swing_s: float = 0.12
-    placement_decay_per_step: float = 0.6
 
 
 def _with_balance_steps(plan: WalkingPlan, count: int, duration_s: float) -> WalkingPlan:
@@ -657,6 +596,7 @@ class WalkingController:
         self._swing_start_s = t
         self._swing_start = self._other_position.copy()
         self._swing_target = np.array(self._plan.footsteps[self._step_index].position_in_world, dtype=float)
+        self._swing = StepSwing(self.config, self._plan.terrain_height_m, self._swing_start, self._swing_target)
 
     def _swing_reference(self, terms: ModelTerms, swing_foot: str, t: float, dcm: np.ndarray):
         cfg = self.config
@@ -675,14 +615,7 @@ class WalkingController:
             self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
         # The swing starts after the step's double support (if any) and ends at the scheduled touchdown.
         lift_off_delay = self._swing_start_s - self._step_start_s
-        clearance_m = cfg.swing_clearance_m
-        if cfg.swing_clearance_down_m is not None and self._swing_target[2] < self._swing_start[2] - 0.02:
-            # Stepping down: the swing shank crosses the edge it steps off, so it needs more lift.
-            clearance_m = cfg.swing_clearance_down_m
-        sample = swing_sample_timed(
-            self._swing_start, self._swing_target, elapsed - lift_off_delay, duration - lift_off_delay, clearance_m,
-            cfg.swing_apex_phase, cfg.swing_horizontal_end_phase, cfg.touchdown_speed_m_s,
-        )
+        sample = self._swing.sample(self._swing_target, elapsed - lift_off_delay, duration - lift_off_delay)
         velocity_ref = sample.velocity_in_world
         position = terms.foot_positions_in_world[swing_foot]
         velocity = terms.foot_velocities_in_world[swing_foot]
