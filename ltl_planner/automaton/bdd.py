@@ -14,8 +14,7 @@ not hit Python's recursion limit.  Results are memoised for the lifetime of
 the manager, which is one translation.
 """
 
-import time
-
+from ltl_planner.automaton.deadline import CHECK_STRIDE, Deadline
 from ltl_planner.automaton.exceptions import TranslationLimitError
 
 FALSE = 0
@@ -25,29 +24,26 @@ _TERMINAL_VAR = 1 << 30  # below every real variable in the order
 MAX_BDD_NODES = 2_000_000
 """Most BDD nodes one translation may create (about 200 MB of Python objects)."""
 
-# How many ITE steps run between two clock reads: reading the clock every
-# step would cost more than the step itself.
-_DEADLINE_STRIDE = 4096
 
 
 class BddManager:
     """Unique table and operation caches for BDDs over variables 0, 1, 2, ...
 
     Args:
-        formula: the LTL text, only for the messages of limit errors.
-        deadline: ``time.monotonic()`` value after which operations raise.
-        timeout_s: the timeout that ``deadline`` came from (for the message).
+        deadline: the translation's time bound (its formula names the limit errors).
     """
 
-    def __init__(self, formula: str, deadline: float, timeout_s: float):
+    def __init__(self, deadline: Deadline):
         self.var = [_TERMINAL_VAR, _TERMINAL_VAR]
         self.low = [FALSE, TRUE]
         self.high = [FALSE, TRUE]
         self._unique: dict = {}
         self._ite_cache: dict = {}
-        self._formula = formula
+        self._formula = deadline.formula
         self._deadline = deadline
-        self._timeout_s = timeout_s
+        # Work done since the last clock read, summed over calls: many cheap
+        # calls must reach a check as surely as one long one.
+        self._work = 0
 
     @property
     def num_nodes(self) -> int:
@@ -56,14 +52,14 @@ class BddManager:
 
     def check_deadline(self) -> None:
         """Raise TranslationLimitError once the translation has run past its timeout."""
-        if time.monotonic() > self._deadline:
-            raise TranslationLimitError(
-                self._formula,
-                "seconds of translation",
-                int(self._timeout_s),
-                int(self._timeout_s),
-                "simplify the task, or pass a larger timeout_s to translate()",
-            )
+        self._work = 0
+        self._deadline.check("the BDD operations")
+
+    def charge(self, work: int) -> None:
+        """Count ``work`` units (about 1 us each) and read the clock every CHECK_STRIDE."""
+        self._work += work
+        if self._work >= CHECK_STRIDE:
+            self.check_deadline()
 
     def node(self, v: int, low: int, high: int) -> int:
         """The unique node testing variable ``v`` (reduced: equal children collapse)."""
@@ -110,6 +106,7 @@ class BddManager:
         quick = self._terminal_case(f, g, h)
         if quick is not None:
             return quick
+        self._work += 1
         var, low, high = self.var, self.low, self.high
         cache = self._ite_cache
         unique = self._unique
@@ -171,8 +168,10 @@ class BddManager:
                 u = self.node(v, r0, r1)
             cache[key] = u
             steps += 1
-            if steps % _DEADLINE_STRIDE == 0:
+            if steps >= CHECK_STRIDE:
+                steps = 0
                 self.check_deadline()
+        self.charge(steps)
         return cache[root]
 
     def conj(self, f: int, g: int) -> int:
@@ -202,6 +201,7 @@ class BddManager:
             if w in cache:
                 stack.pop()
                 continue
+            self.charge(1)
             lo, hi = low[w], high[w]
             r0 = lo if lo <= TRUE else cache.get(lo)
             r1 = hi if hi <= TRUE else cache.get(hi)

@@ -7,14 +7,17 @@ numpy on the whole N x 2^|AP| table per round, which keeps it in C.
 
 import numpy as np
 
+from ltl_planner.automaton.deadline import Deadline
 
-def minimize(rows: list, accepting: list, initial: int) -> tuple:
+
+def minimize(rows: list, accepting: list, initial: int, deadline: Deadline) -> tuple:
     """Return ``(table, accepting, initial)`` of the minimal equivalent DFA.
 
     Args:
         rows: ``rows[q][letter]`` successor of state q; every state reachable.
         accepting: ``accepting[q]`` whether q is accepting.
         initial: the initial state.
+        deadline: the translation's time bound, checked every refinement round.
 
     Returns:
         table as a tuple of tuples, accepting as a tuple of bools, and the
@@ -27,6 +30,7 @@ def minimize(rows: list, accepting: list, initial: int) -> tuple:
     block = block.reshape(-1)
     num_blocks = int(block.max()) + 1
     while True:
+        deadline.check("minimisation")
         signature = np.column_stack([block, block[transitions]])
         _, refined = np.unique(signature, axis=0, return_inverse=True)
         refined = refined.reshape(-1)

@@ -9,6 +9,7 @@ order, so the result is a DAG of at most twice the input size and no
 recursion is involved.
 """
 
+from ltl_planner.automaton.deadline import CHECK_STRIDE, Deadline
 from ltl_planner.automaton.formula import (
     AND,
     AP,
@@ -40,15 +41,18 @@ def reachable_nodes(root: Node) -> list:
     return [seen[i] for i in sorted(seen)]
 
 
-def to_nnf(root: Node, builder: FormulaBuilder) -> Node:
+def to_nnf(root: Node, builder: FormulaBuilder, deadline: Deadline | None = None) -> Node:
     """Return the negation normal form of ``root`` (built with ``builder``).
 
     The result only contains TRUE, FALSE, LITERAL, AND, OR, X, X[!], U and R.
+    ``deadline``, if given, is checked every CHECK_STRIDE nodes.
     """
     pos: dict = {}
     neg: dict = {}
     b = builder
-    for node in reachable_nodes(root):
+    for count, node in enumerate(reachable_nodes(root)):
+        if deadline is not None and count % CHECK_STRIDE == 0:
+            deadline.check("negation normal form")
         kind = node.kind
         args = node.args
         if kind == TRUE:

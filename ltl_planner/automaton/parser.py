@@ -16,10 +16,15 @@ operators             associativity  example
 The parser keeps explicit operand/operator stacks instead of recursing, so
 10,000 nested parentheses parse fine; the limits are
 :data:`MAX_FORMULA_LENGTH` characters (checked first, so a megabyte of input is
-rejected in constant time) and :data:`MAX_NESTING_DEPTH` nested operators.
+rejected in constant time, as a TranslationLimitError) and
+:data:`MAX_NESTING_DEPTH` nested operators.  Chains of ``&`` (or of ``|``) are
+collected and built as one n-ary node: folding them pairwise would copy the
+operand list once per operator, quadratic in the chain's length (a generated
+task can conjoin tens of thousands of clauses).
 """
 
-from ltl_planner.automaton.exceptions import LtlSyntaxError
+from ltl_planner.automaton.deadline import Deadline
+from ltl_planner.automaton.exceptions import LtlSyntaxError, TranslationLimitError
 from ltl_planner.automaton.formula import FormulaBuilder, Node
 from ltl_planner.automaton.lexer import (
     T_AP,
@@ -30,11 +35,13 @@ from ltl_planner.automaton.lexer import (
     T_RPAREN,
     T_TRUE,
     T_UNARY,
-    tokenize,
+    iter_tokens,
 )
 
-MAX_FORMULA_LENGTH = 100_000
-"""Longest accepted formula, in characters (robot tasks are a few dozen)."""
+MAX_FORMULA_LENGTH = 10_000_000
+"""Longest accepted formula, in characters: robot tasks are a few dozen, generated
+ones (Lydia's Nim games) reach a few hundred thousand; parsing costs about 1 s
+per million characters, within the translation's time bound."""
 
 MAX_NESTING_DEPTH = 1000
 """Deepest operator nesting accepted, counted on the simplified formula
@@ -56,6 +63,18 @@ _BINARY = {
 }
 
 _OPEN = "("  # operator-stack marker of an open parenthesis
+_CHAINED = ("&", "|")
+
+
+class _Chain:
+    """Operands of a chain of one associative operator, built into a node when used."""
+
+    __slots__ = ("op", "operands", "entry")
+
+    def __init__(self, op: str, operands: list, entry: tuple):
+        self.op = op
+        self.operands = operands
+        self.entry = entry  # the first operator's stack entry, for the depth error
 
 
 def _apply_binary(builder: FormulaBuilder, op: str, a: Node, b: Node) -> Node:
@@ -115,25 +134,28 @@ def _capital_hint(formula: str, token) -> str:
     return ""
 
 
-def parse(formula: str, builder: FormulaBuilder) -> Node:
+def parse(formula: str, builder: FormulaBuilder, deadline: Deadline | None = None) -> Node:
     """Parse ``formula`` (Spot syntax) into a node of ``builder``.
 
     Raises:
         LtlSyntaxError: with the 1-based column of the offending character.
+        TranslationLimitError: the text is longer than MAX_FORMULA_LENGTH, or
+            ``deadline`` passed while parsing.
     """
     if not isinstance(formula, str):
         raise LtlSyntaxError(
             f"formula must be a str, got {type(formula).__name__}", repr(formula), 1
         )
     if len(formula) > MAX_FORMULA_LENGTH:
-        raise LtlSyntaxError(
-            f"formula is {len(formula)} characters long, above the limit of "
-            f"{MAX_FORMULA_LENGTH}",
+        raise TranslationLimitError(
             formula,
-            MAX_FORMULA_LENGTH + 1,
-            "robot tasks are short; split the task or simplify the formula",
+            "characters",
+            len(formula),
+            MAX_FORMULA_LENGTH,
+            "the text is valid or not, it is too long to read; split the task into "
+            "several formulas",
         )
-    tokens = tokenize(formula)
+    tokens = iter_tokens(formula, deadline)
     values: list = []
     # Entries: (_OPEN, column) | ("u" or "b", op, column, text as written).
     ops: list = []
@@ -149,16 +171,34 @@ def parse(formula: str, builder: FormulaBuilder) -> Node:
             )
         return node
 
+    def built(value) -> Node:
+        if isinstance(value, _Chain):
+            apply = builder.and_ if value.op == "&" else builder.or_
+            return check_depth(apply(*value.operands), value.entry)
+        return value
+
     def reduce_unaries() -> None:
         while ops and ops[-1][0] == "u":
             entry = ops.pop()
-            values.append(check_depth(_apply_unary(builder, entry[1], values.pop()), entry))
+            values.append(check_depth(_apply_unary(builder, entry[1], built(values.pop())),
+                                      entry))
 
     def reduce_binary() -> None:
         entry = ops.pop()
         b = values.pop()
         a = values.pop()
-        values.append(check_depth(_apply_binary(builder, entry[1], a, b), entry))
+        op = entry[1]
+        if op in _CHAINED:
+            # (a & b) & c, a & (b & c): one operand list, whatever the grouping.
+            operands = a.operands if isinstance(a, _Chain) and a.op == op else [built(a)]
+            if isinstance(b, _Chain) and b.op == op:
+                operands.extend(b.operands)
+            else:
+                operands.append(built(b))
+            values.append(a if operands is getattr(a, "operands", None)
+                          else _Chain(op, operands, entry))
+            return
+        values.append(check_depth(_apply_binary(builder, op, built(a), built(b)), entry))
 
     for token in tokens:
         kind = token.kind
@@ -227,4 +267,4 @@ def parse(formula: str, builder: FormulaBuilder) -> Node:
                     _capital_hint(formula, token)
                     or "operands must be joined by an operator such as '&', '|', 'U' or '->'",
                 )
-    return values[0]
+    return built(values[0])

@@ -38,9 +38,8 @@ depth-5 U/R tree: 1205 -> 192, minimal 86).  Minimisation (minimize.py) then
 merges whatever language-equivalent states remain.
 """
 
-import time
-
 from ltl_planner.automaton.bdd import TRUE, BddManager
+from ltl_planner.automaton.deadline import Deadline
 from ltl_planner.automaton.formula import (
     AND,
     FALSE,
@@ -68,12 +67,11 @@ class Progression:
     Args:
         root: the formula in negation normal form.
         propositions: sorted proposition names; bit i of a letter is propositions[i].
-        formula: the LTL text (for limit-error messages).
-        timeout_s: wall-clock bound for the whole translation.
+        deadline: the translation's time bound (its formula names the limit errors).
     """
 
-    def __init__(self, root: Node, propositions: tuple, formula: str, timeout_s: float):
-        self.bdd = BddManager(formula, time.monotonic() + timeout_s, timeout_s)
+    def __init__(self, root: Node, propositions: tuple, deadline: Deadline):
+        self.bdd = BddManager(deadline)
         self.num_letter_vars = len(propositions)
         bit = {name: i for i, name in enumerate(propositions)}
         nodes = reachable_nodes(root)
@@ -98,6 +96,7 @@ class Progression:
         nonempty = b.variable(self.nonempty_var)
         progressed = {}
         for node in nodes:
+            b.charge(1)
             kind = node.kind
             if kind == LITERAL:
                 value = b.variable(bit[node.name], node.positive)
@@ -155,6 +154,8 @@ class Progression:
         checker = ImplicationChecker()
         for f_id, f in sorted(obligations.items()):
             for g_id, g in sorted(obligations.items()):
+                # One implication search can cost many rule applications.
+                b.charge(16)
                 if f_id != g_id and checker.implies(f, g):
                     clause = b.disj(b.variable(self._var_of[f_id], False),
                                     b.variable(self._var_of[g_id]))

@@ -1,5 +1,6 @@
 """LTLf formula -> minimal complete DFA (the automaton A_phi of paper Sec. II-C)."""
 
+from ltl_planner.automaton.deadline import Deadline
 from ltl_planner.automaton.dfa import Dfa
 from ltl_planner.automaton.exceptions import TranslationLimitError
 from ltl_planner.automaton.formula import AP, FormulaBuilder
@@ -39,8 +40,9 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
     An unsatisfiable formula is not an error here: the result has
     ``is_unsatisfiable`` set (call ``require_satisfiable()`` to raise instead).
     """
+    deadline = Deadline.starting_now(formula, timeout_s)
     builder = FormulaBuilder()
-    root = parse(formula, builder)
+    root = parse(formula, builder, deadline)
     # Every proposition written in the formula gets a bit, even one that
     # simplification removed (as in "a | true"), so masks match the text.
     propositions = tuple(sorted({n.name for n in builder.nodes if n.kind == AP}))
@@ -52,8 +54,8 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
             MAX_PROPOSITIONS,
             "merge propositions (e.g. one 'obs' for all obstacles) or split the task",
         )
-    nnf = to_nnf(root, builder)
-    prog = Progression(nnf, propositions, formula, timeout_s)
+    nnf = to_nnf(root, builder, deadline)
+    prog = Progression(nnf, propositions, deadline)
     states = [prog.initial]
     index = {prog.initial: 0}
     rows = []
@@ -62,7 +64,7 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
     while sid < len(states):
         state = states[sid]
         sid += 1
-        prog.check_deadline()
+        deadline.check("exploration")
         accepting.append(prog.accepting(state))
         row = []
         for successor in prog.successors(state):
@@ -81,5 +83,5 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
                 states.append(successor)
             row.append(t)
         rows.append(row)
-    table, final, initial = minimize(rows, accepting, 0)
+    table, final, initial = minimize(rows, accepting, 0, deadline)
     return Dfa(formula, propositions, table, final, initial)

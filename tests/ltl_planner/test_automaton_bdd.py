@@ -1,17 +1,17 @@
 """BDD package of the translation: canonicity, ITE, composition, cofactors, limits."""
 
 import itertools
-import time
 
 import pytest
 
 from ltl_planner.automaton import TranslationLimitError
 from ltl_planner.automaton import bdd as bdd_module
 from ltl_planner.automaton.bdd import FALSE, TRUE, BddManager
+from ltl_planner.automaton.deadline import Deadline
 
 
 def manager(timeout_s: float = 10.0) -> BddManager:
-    return BddManager("test formula", time.monotonic() + timeout_s, timeout_s)
+    return BddManager(Deadline.starting_now("test formula", timeout_s))
 
 
 def test_equal_functions_are_equal_nodes():
@@ -74,5 +74,6 @@ def test_node_limit_is_a_translation_limit_error(monkeypatch):
 
 def test_deadline_is_a_translation_limit_error():
     b = manager(timeout_s=-1.0)
-    with pytest.raises(TranslationLimitError, match="seconds of translation"):
+    with pytest.raises(TranslationLimitError, match="seconds of translation or more, above "
+                       "the limit of -1.0; the time bound ran out during the BDD operations"):
         b.check_deadline()

@@ -1,11 +1,14 @@
 """Parser: Spot syntax, aliases, precedence/associativity, and every error message."""
 
+import time
+
 import pytest
 
 from ltl_planner.automaton import (
     MAX_FORMULA_LENGTH,
     MAX_NESTING_DEPTH,
     LtlSyntaxError,
+    TranslationLimitError,
     translate,
 )
 
@@ -129,6 +132,9 @@ def test_missing_close_paren_message_has_caret():
     ("a b", 3, "expected a binary operator or ')', found proposition 'b' at column 3"),
     ("a F b", 3, "expected a binary operator or ')', found 'F' at column 3"),
     ("((a U b)", 9, "expected ')' at column 9"),
+    ("a & /* b", 5, "unterminated comment at column 5"),
+    ("a /* b /* c */ & d", 3, "unterminated comment at column 3"),
+    ("a */ b", 3, "unexpected character '*' at column 3"),
 ])
 def test_syntax_error_messages(text, column, message):
     error = error_of(text)
@@ -147,7 +153,8 @@ def test_syntax_error_messages(text, column, message):
     ("a < b", "did you mean '<>' (eventually), '<->' or '<=>' (equivalence)?"),
     ("a - b", "did you mean '->' (implication)?"),
     ("a = b", "did you mean '=>' (implication) or '<=>' (equivalence)?"),
-    ("a / b", "did you mean '/\\' (and)?"),
+    ("a / b", "did you mean '/\\' (and) or a comment '/* ... */'?"),
+    ("a /* b", "a comment '/*' needs a closing '*/'"),
     ("a \\ b", "did you mean '\\/' (or)?"),
     ("[ a", "did you mean '[]' (always) or 'X[!]' (strong next)?"),
     ('F "red', "a double-quoted proposition needs a closing '\"'"),
@@ -158,14 +165,38 @@ def test_syntax_error_hints(text, hint):
     assert hint in str(error_of(text))
 
 
-def test_too_long_formula_is_rejected_quickly():
-    text = "a & " * 250_000 + "a"
-    error = error_of(text)
-    assert error.column == MAX_FORMULA_LENGTH + 1
-    assert f"formula is {len(text)} characters long, above the limit of {MAX_FORMULA_LENGTH}" \
-        in str(error)
-    # The message shows an excerpt, not a megabyte.
+def test_too_long_formula_is_a_limit_not_a_syntax_error():
+    text = "a & " * (MAX_FORMULA_LENGTH // 4) + "a"
+    start = time.perf_counter()
+    with pytest.raises(TranslationLimitError) as info:
+        translate(text)
+    assert time.perf_counter() - start < 0.05  # checked before reading the text
+    error = info.value
+    assert not isinstance(error, LtlSyntaxError)
+    assert (error.quantity, error.value, error.limit) == ("characters", len(text),
+                                                          MAX_FORMULA_LENGTH)
+    assert f"needs {len(text)} characters or more, above the limit of {MAX_FORMULA_LENGTH}; " \
+           "the text is valid or not, it is too long to read; split the task" in str(error)
+    # The message shows an excerpt, not ten megabytes.
     assert len(str(error)) < 500
+
+
+def test_generated_length_formulas_parse():
+    # Lydia's Nim tasks conjoin thousands of clauses (300,000+ characters); a long
+    # chain of '&' is one n-ary node, built in linear time.
+    clauses = [f"G (x{i % 6} -> X[!] y{i % 5})" for i in range(12_000)]
+    text = " && ".join(clauses)
+    assert len(text) > 250_000
+    assert translate(text, timeout_s=60).propositions[:2] == ("x0", "x1")
+
+
+def test_spot_comments_are_white_space():
+    assert same_language("F a /* the goal */ & G !b", "F a & G !b")
+    assert same_language("/* leading */ a U /* inner */ b /* trailing */", "a U b")
+    # Comments nest, as in Spot's scanner.
+    assert same_language("a /* one /* two */ still a comment */ & b", "a & b")
+    assert same_language("a/**/&b", "a & b")
+    assert same_language("a /* * / ** */ | b", "a | b")
 
 
 def test_too_deep_nesting_is_rejected_with_the_documented_limit():
