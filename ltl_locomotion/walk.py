@@ -4,7 +4,11 @@ Scenarios: flat10 (paper Fig. 9), stairs4 (Fig. 10), turns30 (30 steps, ±0.3 ra
 changes and a level change), env1 (the planner's env1 plan for φ1, ltl_locomotion.walk_env1).
 With --json the last output line is a JSON object with steps_completed (planned steps),
 balance_steps (steps in place after the plan), fell, fall_detail, com_rms_m, foot_error_m,
-qp_p50_ms, qp_p99_ms, tick_p50_ms, tick_p99_ms, safe_command_ticks, sim_time_s, wall_time_s.
+qp_p50_ms, qp_p99_ms, tick_p50_ms, tick_p99_ms, safe_command_ticks, sim_time_s, wall_time_s,
+min_leg_terrain_distance_m (thighs and shanks, PyBullet; null: none came within 0.1 m), the leg
+query's count and cost, and ``steps``: one qp_controller.step_report.StepReport per touchdown
+(planned vs landed foothold, both feet's edge distances, the swing's minimum clearance, the DCM
+error at touchdown, the closest leg–terrain distance during the step).
 """
 
 import argparse
@@ -12,7 +16,7 @@ import json
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
@@ -20,9 +24,11 @@ import pinocchio as pin
 from qp_controller.lip_plan import lip_walking_plan
 from qp_controller.plan import FEET, WalkingPlan
 from qp_controller.robot_model import RobotModel, load_robot_model
+from qp_controller.step_report import StepEvidence, StepReport, TerrainGeometry, swing_foot_of_phase
 from qp_controller.walking_controller import ControllerConfig, WalkingController
 from sim_bridge.backend import InitialState
 from sim_bridge.fall_detection import detect_fall
+from sim_bridge.leg_clearance import LegClearanceMonitor, distance_or_nan
 from sim_bridge.pybullet_backend import PyBulletBackend
 from sim_bridge.terrain import TerrainBox, TerrainDescription, stairs
 
@@ -60,6 +66,21 @@ class WalkResult:
     safe_command_ticks: int
     sim_time_s: float
     wall_time_s: float
+    # Closest thigh/shank–terrain distance of the run (NaN: none within the monitor's 0.1 m) [m].
+    min_leg_terrain_distance_m: float = float("nan")
+    min_leg_terrain_link: str = ""
+    leg_queries: int = 0
+    leg_query_mean_us: float = float("nan")
+    steps: list = field(default_factory=list)
+
+    def as_json(self) -> dict:
+        """JSON-safe dict (NaN becomes null; steps as StepReport.as_json)."""
+        out = asdict(self)
+        out["steps"] = [step.as_json() for step in self.steps]
+        for key, value in out.items():
+            if isinstance(value, float) and not np.isfinite(value):
+                out[key] = None
+        return out
 
 
 def flat_scenario(steps: int = 10) -> Scenario:
@@ -119,10 +140,34 @@ def standing_posture(robot: RobotModel, plan: WalkingPlan) -> InitialState:
     return InitialState(base_position_in_world=base, base_yaw_rad=0.0, joint_positions_rad=joints)
 
 
+def terrain_geometry(terrain: TerrainDescription) -> TerrainGeometry:
+    """The per-step evidence's view of a scenario's terrain: its walking-surface height, and, when
+    that height is the planner's (which leaves obstacles out), the boxes standing above it blocked."""
+    height = np.vectorize(lambda x, y: terrain.height_at(float(x), float(y)), otypes=[float])
+    if terrain.height_function is None:
+        return TerrainGeometry(height_at=height)
+    # Obstacles: boxes whose top stands clearly above the planner's surface at their centre.
+    raised = [box for box in terrain.boxes if box.yaw_rad == 0.0 and box.pitch_rad == 0.0
+              and box.top_z_m > terrain.height_at(box.centre_in_world[0], box.centre_in_world[1]) + 0.05]
+
+    def blocked(x, y):
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        hit = np.zeros(np.broadcast(x, y).shape, dtype=bool)
+        for box in raised:
+            (cx, cy, _), (hx, hy, _) = box.centre_in_world, box.half_extents_m
+            hit |= (np.abs(x - cx) <= hx) & (np.abs(y - cy) <= hy)
+        return hit
+
+    return TerrainGeometry(height_at=height, blocked=blocked if raised else None)
+
+
 def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.6,
                  on_tick: Callable[[object, object], None] | None = None,
-                 config: ControllerConfig | None = None) -> WalkResult:
-    """Run ``scenario`` closed loop until the plan ends (+ ``extra_time_s``) or a fall."""
+                 config: ControllerConfig | None = None, evidence: bool = True) -> WalkResult:
+    """Run ``scenario`` closed loop until the plan ends (+ ``extra_time_s``) or a fall.
+
+    ``evidence``: record a StepReport per touchdown and the closest leg–terrain distance (the
+    leg query costs PyBullet time, sim_bridge.leg_clearance)."""
     robot = load_robot_model()
     if config is None:
         config = scenario.config if scenario.config is not None else ControllerConfig()
@@ -132,19 +177,37 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
     wall_start = time.perf_counter()
     com_errors, solve_ms, tick_ms = [], [], []
     fell, detail = False, ""
+    steps = StepEvidence(terrain_geometry(scenario.terrain)) if evidence else None
+    reports: list[StepReport] = []
+    legs = None
+    leg_query_s = 0.0
+    last_landed = None
     with backend:
         observation = backend.reset(standing_posture(robot, plan))
         controller.reset(plan, observation)
+        legs = LegClearanceMonitor(backend) if evidence else None
         end_s = plan.end_time_s + extra_time_s + controller.config.stop_ticks * backend.time_step_s
         safe_ticks = 0
         while observation.time_s < end_s:
             torques, diagnostics = controller.compute(observation)
+            if steps is not None:
+                for record in controller.touchdown_records_since(len(reports)):
+                    leg = legs.window_minimum()
+                    reports.append(replace(steps.on_touchdown(record), leg_terrain_distance_m=distance_or_nan(leg)))
+                    last_landed = record.foot
+                swing = swing_foot_of_phase(diagnostics.phase, last_landed)
+                if swing is not None:
+                    steps.add_swing_sample(observation.time_s, swing, observation.foot_contacts[swing].position_in_world)
             if diagnostics.solver_status != "not_run":
                 solve_ms.append(diagnostics.qp_solve_time_s * 1e3)
                 tick_ms.append(diagnostics.tick_compute_time_s * 1e3)
                 com_errors.append(np.linalg.norm(diagnostics.com_position_error))
             safe_ticks += int(diagnostics.safe_command_active and diagnostics.phase != "stop")
             observation = backend.step(torques)
+            if legs is not None:
+                query_start = time.perf_counter()
+                legs.update(observation.time_s)
+                leg_query_s += time.perf_counter() - query_start
             if on_tick is not None:
                 on_tick(observation, diagnostics)
             verdict = detect_fall(observation)
@@ -172,6 +235,11 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
         safe_command_ticks=safe_ticks,
         sim_time_s=observation.time_s,
         wall_time_s=time.perf_counter() - wall_start,
+        min_leg_terrain_distance_m=distance_or_nan(legs.overall_minimum if legs is not None else None),
+        min_leg_terrain_link=legs.overall_minimum.link if legs is not None and legs.overall_minimum else "",
+        leg_queries=legs.queries if legs is not None else 0,
+        leg_query_mean_us=leg_query_s / legs.ticks * 1e6 if legs is not None and legs.ticks else float("nan"),
+        steps=reports,
     )
 
 
@@ -188,6 +256,27 @@ def build_scenario(name: str) -> Scenario:
     return env1_scenario()
 
 
+def _mm(value: float) -> str:
+    if np.isnan(value):
+        return "-"
+    return "inf" if np.isinf(value) else f"{value * 1e3:.0f}"
+
+
+def format_step_table(reports: list[StepReport]) -> str:
+    """One line per step: index, foot, foothold error, edge distances, swing clearance, DCM error,
+    leg–terrain distance (millimetres; '-' where not measured or no leg within 0.1 m; a swing
+    clearance 'inf' where no terrain above the lower level came near the swing)."""
+    lines = ["step foot  t[s]   err_xy err_z edge_land edge_stance swing_clr dcm_err leg_terrain  [mm]"]
+    for r in reports:
+        lines.append(
+            f"{r.touchdown_index:4d} {r.foot[0].upper()}{'' if r.planned_step else '*'}{' ' if r.planned_step else ''}"
+            f"  {r.time_s:6.2f} {_mm(r.foothold_error_horizontal_m):>6} {_mm(r.foothold_error_vertical_m):>5} "
+            f"{_mm(r.landed_edge_distance_m):>9} {_mm(r.stance_edge_distance_m):>11} {_mm(r.swing_min_clearance_m):>9} "
+            f"{_mm(r.dcm_error_m):>7} {_mm(r.leg_terrain_distance_m):>11}"
+        )
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Console entry point ``ltl_walk``; returns 0 when the robot did not fall."""
     parser = argparse.ArgumentParser(prog="ltl_walk", description=__doc__.splitlines()[0])
@@ -197,9 +286,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     result = run_scenario(build_scenario(args.scenario), gui=args.gui)
     for key, value in asdict(result).items():
-        print(f"{key}: {value}")
+        if key != "steps":
+            print(f"{key}: {value}")
+    print(format_step_table(result.steps))
     if args.json:
-        print(json.dumps(asdict(result)))
+        print(json.dumps(result.as_json()))
     return 1 if result.fell else 0
 
 

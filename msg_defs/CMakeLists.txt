@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TaskProgress.msg"
   "msg/SimDiagnostics.msg"
   "msg/StepBoundary.msg"
+  "msg/StepReport.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -50,6 +50,7 @@ from qp_controller.plan_replacement import PlanSwitch, StepBoundary
 from qp_controller.references import TaskReferences
 from qp_controller.robot_model import RobotModel
 from qp_controller.solve import ProxQpSolver, solve_qp
+from qp_controller.step_report import TouchdownRecord
 from sim_bridge.observation import Observation
 
 _WALKING_PHASES = (diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT)
@@ -166,6 +167,7 @@ class WalkingController:
         self._previous_torques = np.zeros(self.robot.n_actuated)
         self._steps_completed = 0
         self._touchdowns: list[np.ndarray] = []
+        self._touchdown_records: list[TouchdownRecord] = []
         self._placement_errors: list[float] = []
         self._step_index = 2
         self._plan_start_s = observation.time_s + self.config.stop_ticks * self.config.time_step_s
@@ -255,6 +257,11 @@ class WalkingController:
     def switches(self) -> list[PlanSwitch]:
         """The plan switches since reset, oldest first."""
         return list(self._switches)
+
+    def touchdown_records_since(self, count: int) -> list[TouchdownRecord]:
+        """The TouchdownRecord of every touchdown after the first ``count`` since reset (per-step evidence,
+        qp_controller.step_report)."""
+        return self._touchdown_records[count:] if self._plan is not None else []
 
     @property
     def touchdown_count(self) -> int:
@@ -737,6 +744,11 @@ class WalkingController:
         k = self._step_index
         landed = terms.foot_positions_in_world[swing_foot].copy()
         self._touchdowns.append(landed)
+        self._touchdown_records.append(TouchdownRecord(
+            len(self._touchdowns), self._plan_start_s + t, swing_foot, k, k < self._planned_footsteps,
+            np.array(steps[k].position_in_world, dtype=float), landed.copy(), self._stance_position.copy(),
+            self._swing_start.copy(), self._dcm_now - self._nominal_dcm[k],
+        ))
         self._placement_errors.append(float(np.linalg.norm(landed - steps[k].position_in_world)))
         self._accumulate_dcm_error(k, swing_foot)
         self._learn_prediction_bias(k, swing_foot)

@@ -16,6 +16,7 @@ from pybullet_utils import bullet_client
 from sim_bridge.backend import InitialState, SimBackend
 from sim_bridge.contact_parameters import ContactParameters
 from sim_bridge.exceptions import BackendClosedError, RobotModelError
+from sim_bridge.leg_clearance import LinkTerrainDistance
 from sim_bridge.observation import BaseState, FootContact, Observation
 from sim_bridge.terrain import TerrainDescription
 
@@ -56,6 +57,9 @@ class PyBulletBackend(SimBackend):
             numSolverIterations=contact.solver_iterations, erp=contact.erp, contactERP=contact.contact_erp
         )
         self._terrain_ids = self._build_terrain(terrain)
+        # Bodies with a collision shape a leg can touch: the boxes (levels, stairs, obstacles), not the
+        # plane 0.5 m under every surface nor the visual-only regions.
+        self._solid_terrain_ids = frozenset(self._terrain_ids[1:1 + len(terrain.boxes)])
         self._robot = client.loadURDF(
             str(urdf_path), [0.0, 0.0, 1.0], flags=pybullet.URDF_USE_INERTIA_FROM_FILE
         )
@@ -181,6 +185,40 @@ class PyBulletBackend(SimBackend):
         self._client.applyExternalForce(
             self._robot, -1, [float(f) for f in force_in_world_n], list(position), pybullet.WORLD_FRAME
         )
+
+    def closest_terrain_distances(self, link_names, max_distance_m: float) -> list[LinkTerrainDistance]:
+        """For each robot link in ``link_names``, its closest point pair with the terrain boxes when
+        within ``max_distance_m`` [m] (pybullet.getClosestPoints; links farther away are left out).
+        Only boxes whose bounding box, grown by ``max_distance_m``, overlaps the link's are queried
+        (the broadphase makes a query ~17 µs per nearby box and link instead of one per box).
+
+        Raises:
+            RobotModelError: a name is not a link of the URDF.
+            BackendClosedError: after close().
+        """
+        if self._closed:
+            raise BackendClosedError()
+        client_id = self._client._client
+        robot = self._robot
+        grow = float(max_distance_m)
+        found = []
+        for name in link_names:
+            link = self._link_index.get(name)
+            if link is None:
+                raise RobotModelError(self._urdf_path, name, list(self._link_index))
+            low, high = pybullet.getAABB(robot, link, physicsClientId=client_id)
+            nearby = pybullet.getOverlappingObjects(
+                [low[0] - grow, low[1] - grow, low[2] - grow], [high[0] + grow, high[1] + grow, high[2] + grow],
+                physicsClientId=client_id,
+            ) or ()
+            best = None
+            for body in {entry[0] for entry in nearby if entry[0] in self._solid_terrain_ids}:
+                for point in pybullet.getClosestPoints(robot, body, grow, linkIndexA=link, physicsClientId=client_id):
+                    if best is None or point[8] < best[8]:
+                        best = point
+            if best is not None:
+                found.append(LinkTerrainDistance(float(best[8]), name, tuple(best[5]), tuple(best[6])))
+        return found
 
     def close(self) -> None:
         """Disconnect from PyBullet."""

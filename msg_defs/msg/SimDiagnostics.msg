@@ -13,3 +13,13 @@ float64 real_time_factor
 bool fell
 # Why the robot is considered fallen, or empty.
 string detail
+# Closest distance between a leg link (thigh or shank) and the terrain (levels, stairs, obstacles)
+# since the previous report, from pybullet.getClosestPoints; negative when penetrating; NaN when no
+# leg came within 0.1 m. Queried at an adaptive stride (sim_bridge/leg_clearance.py) [m].
+float64 min_leg_terrain_distance_m
+# The link of that closest pair, or empty.
+string closest_leg_link
+# Simulation time of that closest pair [s].
+float64 closest_leg_time_s
+# Its point on the terrain, world [m].
+geometry_msgs/Point closest_leg_point_on_terrain
