@@ -1,6 +1,5 @@
 """Where config/ lives: the source tree in development, share/ltl_locomotion/config once installed."""
 
-import os
 from pathlib import Path
 
 from ltl_locomotion.exceptions import ConfigPathError
@@ -50,11 +49,3 @@ def node_params_file(node_name: str) -> Path:
     if not path.is_file():
         raise ConfigPathError(node_name, [path])
     return path
-
-
-def ros_domain_environment(domain_id: int | None) -> dict:
-    """Return a copy of os.environ with ROS_DOMAIN_ID set when ``domain_id`` is given."""
-    environment = dict(os.environ)
-    if domain_id is not None:
-        environment["ROS_DOMAIN_ID"] = str(domain_id)
-    return environment

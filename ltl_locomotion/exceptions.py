@@ -62,3 +62,7 @@ class ParameterConfigError(LtlLocomotionError):
         super().__init__(
             f"{source}: key '{node_name}.ros__parameters.{name}': expected {expected}, got {value!r}; fix: {fix}"
         )
+
+
+class DomainLeaseError(LtlLocomotionError):
+    """No ROS domain could be leased (all held by other graphs), or a domain ID is out of range."""

@@ -1,12 +1,18 @@
 """``ltl_launch``: start the node graph as processes, like ``ros2 launch`` does, and supervise it.
 
     ltl_launch --env env1 [--task F] [--record PATH.mcap] [--gui] [--until-done] [--timeout SIM_S] [--foxglove]
+               [--domain-id N]
 
 Each node runs as ``python -m <module> --ros-args -r __node:=NAME -p use_sim_time:=true
 --params-file config/params/NAME.yaml [-p ...]``, so the same command line starts it alone.
 A required node that dies stops the others and the launcher exits non-zero naming it and its exit
 code; SIGINT/SIGTERM stop everything cleanly (SIGINT to the children, wait, then SIGTERM/SIGKILL),
 the recorder last so the bag is finalised.
+
+The graph talks on one ROS domain (``--domain-id``, default ``$ROS_DOMAIN_ID`` or 0) and leases it
+(ltl_locomotion.ros_domain) for as long as it runs: a second graph of this project started on the
+same domain is refused, naming a free one, since the two would otherwise exchange /task, /plan/*
+and /clock as if they were one graph.
 """
 
 import argparse
@@ -19,6 +25,7 @@ import time
 from ltl_locomotion.config_paths import node_params_file, resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.process_supervisor import ProcessSpec, Supervisor
+from ltl_locomotion.ros_domain import check_domain_id, holder_pid, lease_free_domain, try_lease
 from ltl_locomotion.run_outcome import EXIT_FAILURE, EXIT_SUCCESS, decide
 
 # Node name -> module whose main() runs it.
@@ -77,10 +84,10 @@ def _parsed_value(text: str):
     return text
 
 
-def build_graph(options: argparse.Namespace) -> list:
-    """Return the ProcessSpecs of the graph the options ask for, in start order."""
+def build_graph(options: argparse.Namespace, domain_id: int = 0) -> list:
+    """Return the ProcessSpecs of the graph the options ask for, in start order, on ``domain_id``."""
     environment_path = resolve_environment(options.env)
-    child_environment = _child_environment()
+    child_environment = _child_environment(domain_id)
     per_node_parameters = {
         "planner_node": {"environment": str(environment_path)},
         "task_monitor": {"environment": str(environment_path)},
@@ -135,8 +142,9 @@ def build_graph(options: argparse.Namespace) -> list:
     return specs
 
 
-def _child_environment() -> dict:
+def _child_environment(domain_id: int) -> dict:
     environment = dict(os.environ)
+    environment["ROS_DOMAIN_ID"] = str(domain_id)
     # Children write into pipes; unbuffered output keeps their lines in step with each other.
     environment["PYTHONUNBUFFERED"] = "1"
     # Nodes ask for SIGTERM when this process dies (ltl_locomotion.stop_signals).
@@ -165,14 +173,53 @@ def parse_arguments(argv: list | None) -> argparse.Namespace:
                         help="override one node parameter (repeatable), e.g. sim_node.command_timeout_s:=0.02")
     parser.add_argument("--nodes", default=None, help="debugging: start only these nodes, comma-separated")
     parser.add_argument("--sigint-timeout", type=float, default=5.0, help="seconds between SIGINT and SIGTERM")
+    parser.add_argument("--domain-id", type=int, default=None, metavar="N",
+                        help="ROS domain of the graph (default: $ROS_DOMAIN_ID, else 0); graphs on different "
+                             "domains do not hear each other")
+    parser.add_argument("--allow-shared-domain", action="store_true",
+                        help="start even if another ltl_launch graph holds the domain (to join it on purpose)")
     return parser.parse_args(argv)
+
+
+def graph_domain_id(options: argparse.Namespace) -> int:
+    """The domain the graph talks on: --domain-id, else $ROS_DOMAIN_ID, else 0.
+
+    Raises:
+        LtlLocomotionError: the value is not an integer in the usable range.
+    """
+    if options.domain_id is not None:
+        return check_domain_id(options.domain_id)
+    text = os.environ.get("ROS_DOMAIN_ID", "").strip()
+    if not text:
+        return 0
+    if not text.isdigit():
+        raise LtlLocomotionError(f"ROS_DOMAIN_ID={text!r} is not an integer; fix: unset it or set it to 0..101")
+    return check_domain_id(int(text))
+
+
+def _lease_domain(options: argparse.Namespace, domain_id: int):
+    """The lease of the graph's domain, None when shared on purpose; raises when another graph holds it."""
+    lease = try_lease(domain_id)
+    if lease is not None or options.allow_shared_domain:
+        return lease
+    pid = holder_pid(domain_id)
+    free = lease_free_domain(exclude=[domain_id])
+    suggestion = free.domain_id
+    free.release()
+    raise LtlLocomotionError(
+        f"ROS domain {domain_id} is in use by another ltl_launch graph on this machine"
+        f"{f' (pid {pid})' if pid else ''}; the two would exchange /task, /plan/* and /clock; "
+        f"fix: --domain-id {suggestion} (free now), or --allow-shared-domain to join it on purpose"
+    )
 
 
 def main(argv: list | None = None) -> int:
     """Run the graph until Ctrl-C, a required node's death, or (with --until-done) the task's verdict."""
     options = parse_arguments(argv)
     try:
-        specs = build_graph(options)
+        domain_id = graph_domain_id(options)
+        specs = build_graph(options, domain_id)
+        lease = _lease_domain(options, domain_id)
     except LtlLocomotionError as error:
         print(f"ltl_launch: {error}", file=sys.stderr)
         return 2
@@ -190,7 +237,8 @@ def main(argv: list | None = None) -> int:
     supervisor = Supervisor(specs)
     started_at = time.monotonic()
     supervisor.start()
-    watcher = _start_watcher(options) if (options.task is not None or options.until_done) else None
+    supervisor.log(f"[INFO] [launch]: ROS domain {domain_id}")
+    watcher = _start_watcher(options, domain_id) if (options.task is not None or options.until_done) else None
     exit_code = EXIT_SUCCESS
     try:
         while not stop_requested.is_set():
@@ -214,13 +262,15 @@ def main(argv: list | None = None) -> int:
         if watcher is not None:
             watcher.close()
         supervisor.stop(sigint_timeout_s=options.sigint_timeout)
+        if lease is not None:
+            lease.release()
     return exit_code
 
 
 class _Watcher:
     """The LaunchWatchNode spinning in a thread of its own rclpy context."""
 
-    def __init__(self, initial_task: str | None, readers: tuple):
+    def __init__(self, initial_task: str | None, readers: tuple, domain_id: int):
         import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.signals import SignalHandlerOptions
@@ -229,7 +279,7 @@ class _Watcher:
 
         self._rclpy = rclpy
         # Our own SIGINT handler orders the shutdown; rclpy must not install one.
-        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+        rclpy.init(args=[], domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
         self.node = LaunchWatchNode(initial_task, readers)
         self._executor = SingleThreadedExecutor()
         self._executor.add_node(self.node)
@@ -260,7 +310,7 @@ RECORDED_BEFORE_START = (
 )
 
 
-def _start_watcher(options: argparse.Namespace) -> _Watcher:
+def _start_watcher(options: argparse.Namespace, domain_id: int) -> _Watcher:
     readers = [("/task", "planner_node")]
     if options.record:
         selected = options.nodes.split(",") if options.nodes else list(NODE_MODULES)
@@ -271,7 +321,7 @@ def _start_watcher(options: argparse.Namespace) -> _Watcher:
         }
         readers += [(topic, "recorder") for topic in RECORDED_BEFORE_START
                     if publishers.get(topic, "planner_node") in selected or topic == "/task"]
-    return _Watcher(options.task, tuple(readers))
+    return _Watcher(options.task, tuple(readers), domain_id)
 
 
 if __name__ == "__main__":

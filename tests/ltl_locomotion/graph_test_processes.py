@@ -9,13 +9,26 @@ import threading
 import time
 from pathlib import Path
 
+from ltl_locomotion.ros_domain import lease_free_domain
+
 REPOSITORY = Path(__file__).resolve().parents[2]
 TEST_WORLD = "test_small"
 
 
-def private_domain_id(offset: int) -> int:
-    """A ROS_DOMAIN_ID for one test, so parallel test runs do not hear each other (0..232 are valid)."""
-    return (os.getpid() + 7 * offset) % 200 + 20
+# Leases held by this test process, one per graph (key: the caller's number); released at exit.
+_LEASES = {}
+
+
+def private_domain_id(key: int) -> int:
+    """A ROS_DOMAIN_ID that no other graph on this machine uses while this test process lives.
+
+    Leased (ltl_locomotion.ros_domain): another suite running beside this one, a user's `make run`
+    (domain 0) or an `ltl_launch --domain-id N` never shares it, so /task, /plan/* and /clock
+    cannot cross between them. The same key gives the same domain within one process.
+    """
+    if key not in _LEASES:
+        _LEASES[key] = lease_free_domain(exclude=[lease.domain_id for lease in _LEASES.values()])
+    return _LEASES[key].domain_id
 
 
 def ros_environment(domain_id: int) -> dict:
@@ -78,11 +91,15 @@ class LoggedProcess:
         return code
 
     def kill_tree(self) -> None:
-        """Stop the launcher with SIGINT (it stops its nodes), SIGKILL its group if it hangs."""
+        """Stop the launcher with SIGINT (it stops its nodes), SIGKILL its group if it hangs.
+
+        The wait covers the launcher's own escalation (5 s + 3 s for the nodes, then up to 60 s
+        for the recorder to finish its bag): a SIGKILL before that would cut the bag's tail.
+        """
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGINT)
             try:
-                self.process.wait(timeout=20)
+                self.process.wait(timeout=90)
                 return
             except subprocess.TimeoutExpired:
                 pass
@@ -94,8 +111,10 @@ class LoggedProcess:
 
 
 def launcher(args: list, domain_id: int) -> LoggedProcess:
-    """Start ``ltl_launch`` with ``args`` on ``domain_id``."""
-    return LoggedProcess([sys.executable, "-m", "ltl_locomotion.launch", *args], ros_environment(domain_id))
+    """Start ``ltl_launch`` with ``args`` on ``domain_id``, which this test process leased: the
+    launcher joins it on purpose, since the test's own clients are part of that graph."""
+    return LoggedProcess([sys.executable, "-m", "ltl_locomotion.launch", *args, "--domain-id", str(domain_id),
+                          "--allow-shared-domain"], ros_environment(domain_id))
 
 
 def send_task(formula: str, domain_id: int, timeout_s: float = 30.0) -> subprocess.CompletedProcess:
