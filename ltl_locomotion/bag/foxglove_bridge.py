@@ -54,21 +54,24 @@ def main(argv: Optional[List[str]] = None) -> int:
                   f"regular expression ({error}); quote it and fix the pattern", file=sys.stderr)
             return 2
     context = foxglove.Context()
+    stop_requested = []
+    rclpy.init(args=["ltl_foxglove_bridge", *ros_argv], signal_handler_options=SignalHandlerOptions.NO)
+    node = FoxgloveBridgeNode(TopicSelection(topics=tuple(args.topics), exclude_regex=args.exclude_topics), context)
     try:
-        server = foxglove.start_server(name="ltl_locomotion", host=args.host, port=args.port, context=context)
+        server = foxglove.start_server(name="ltl_locomotion", host=args.host, port=args.port, context=context,
+                                       server_listener=node.server_listener())
     except RuntimeError as error:
         print(f"ltl_foxglove_bridge: error: cannot listen on {args.host}:{args.port} ({error}); "
               "stop the other server on that port or pass --port", file=sys.stderr)
+        node.destroy_node()
+        rclpy.try_shutdown()
         return 2
-    stop_requested = []
-    rclpy.init(args=["ltl_foxglove_bridge", *ros_argv], signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, lambda signum, _frame: stop_requested.append(signum))
     signal.signal(signal.SIGTERM, lambda signum, _frame: stop_requested.append(signum))
-    node = FoxgloveBridgeNode(TopicSelection(topics=tuple(args.topics), exclude_regex=args.exclude_topics), context)
     # The port line is parsed by tests and tools started with --port 0.
     print(f"foxglove_bridge: listening on ws://{args.host}:{server.port}", flush=True)
     try:
-        node.subscriber.spin_until(lambda: bool(stop_requested))
+        node.subscriber.spin_until(lambda: bool(stop_requested), every_loop=node.replay_latched)
     finally:
         server.stop()
         node.destroy_node()

@@ -122,6 +122,11 @@ class RawGraphSubscriber:
         self._wait_set = None
         self._handles: List[tuple] = []
         self.messages_taken = 0
+        # Loss accounting from the DDS publication sequence numbers, per topic with exactly one
+        # publisher (with several, their numbers interleave and gaps mean nothing).
+        self.messages_lost: Dict[str, int] = {}
+        self._last_sequence: Dict[str, int] = {}
+        self._single_publisher: Dict[str, bool] = {}
 
     @property
     def subscribed_topics(self) -> List[str]:
@@ -131,6 +136,12 @@ class RawGraphSubscriber:
     def discover(self) -> None:
         """Subscribe to every selected topic that has publishers and no subscription yet."""
         own_name = self._node.get_fully_qualified_name()
+        for topic, subscription in self._subscriptions.items():
+            single = subscription.get_publisher_count() == 1
+            if single != self._single_publisher.get(topic):
+                # A publisher came or went: its sequence numbers start a new count.
+                self._last_sequence.pop(topic, None)
+            self._single_publisher[topic] = single
         for topic, types in self._node.get_topic_names_and_types():
             if topic in self._subscriptions or topic in self._skipped or not self._selection.accepts(topic):
                 continue
@@ -191,13 +202,29 @@ class RawGraphSubscriber:
                 data, info = result
                 on_message(topic, data, info["received_timestamp"], info.get("source_timestamp", 0))
                 taken += 1
+                self._count_gap(topic, info.get("publication_sequence_number"))
         self.messages_taken += taken
         return taken
 
-    def spin_until(self, should_stop: Callable[[], bool], wait_timeout_s: float = 0.05) -> None:
-        """Take messages and rediscover topics every discovery period until should_stop()."""
+    def _count_gap(self, topic: str, sequence: Optional[int]) -> None:
+        # The first sample of a topic may legitimately start late (transient local keeps only the
+        # last samples, and the recorder may join mid-run); after it, a skipped number is a loss.
+        if sequence is None or not self._single_publisher.get(topic, False):
+            return
+        last = self._last_sequence.get(topic)
+        if last is not None and sequence > last + 1:
+            self.messages_lost[topic] = self.messages_lost.get(topic, 0) + (sequence - last - 1)
+        if last is None or sequence > last:
+            self._last_sequence[topic] = sequence
+
+    def spin_until(self, should_stop: Callable[[], bool], wait_timeout_s: float = 0.05,
+                   every_loop: Optional[Callable[[], object]] = None) -> None:
+        """Take messages and rediscover topics every discovery period until should_stop();
+        ``every_loop`` (quick) runs once per wait, at most ``wait_timeout_s`` apart."""
         next_discovery = 0.0
         while not should_stop():
+            if every_loop is not None:
+                every_loop()
             now = time.monotonic()
             if now >= next_discovery:
                 self.discover()

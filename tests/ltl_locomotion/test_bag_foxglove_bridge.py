@@ -9,8 +9,15 @@ import subprocess
 import sys
 import time
 
+from pathlib import Path
+
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
+
+from ltl_locomotion_msgs.msg import PlannerStatus
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from graph_test_processes import private_domain_id, ros_environment  # noqa: E402
 
 PYTHON = sys.executable
 
@@ -32,10 +39,7 @@ while time.monotonic() < end:
 
 
 def _env():
-    env = dict(os.environ)
-    env["ROS_DOMAIN_ID"] = str(os.getpid() % 200 + 20 + 5)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    return env
+    return ros_environment(private_domain_id(400))
 
 
 def _recv_exact(sock, size):
@@ -110,6 +114,55 @@ def test_bridge_advertises_ros2msg_channels_and_streams_cdr():
         received = deserialize_message(data[13:], JointState)
         assert list(received.name) == ["hip"] and list(received.position) == [0.5]
         sock.close()
+    finally:
+        publisher.terminate()
+        bridge.terminate()
+        publisher.wait(timeout=10)
+        assert bridge.wait(timeout=10) == 0
+
+
+def _advertised(sock, topics, timeout_s=60.0):
+    channels = {}
+    deadline = time.monotonic() + timeout_s
+    while not set(topics) <= set(channels) and time.monotonic() < deadline:
+        opcode, data = _read_frame(sock)
+        if opcode == 1:
+            message = json.loads(data)
+            if message["op"] == "advertise":
+                channels.update({channel["topic"]: channel for channel in message["channels"]})
+    assert set(topics) <= set(channels), sorted(channels)
+    return channels
+
+
+def _first_message(sock, subscription_id, timeout_s=30.0):
+    sock.settimeout(timeout_s)
+    while True:
+        opcode, data = _read_frame(sock)
+        if opcode == 2 and data[0] == 0x01 and struct.unpack("<I", data[1:5])[0] == subscription_id:
+            return data[13:]
+
+
+def test_a_client_that_subscribes_late_still_gets_the_latched_sample():
+    """The status is published once, before any client connects; each client that subscribes later,
+    one after the other, receives it (Foxglove WebSocket protocol spoken by hand, not the SDK)."""
+    env = _env()
+    bridge = subprocess.Popen([PYTHON, "-m", "ltl_locomotion.bag.foxglove_bridge", "--port", "0",
+                               "--ros-args", "-r", "__node:=foxglove_bridge"],
+                              env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    publisher = subprocess.Popen([PYTHON, "-c", PUBLISHER], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        line = bridge.stdout.readline()
+        port = int(line.rsplit(":", 1)[1])
+        for subscription_id in (3, 4):
+            sock = _connect(port)
+            channels = _advertised(sock, ["/planner/status", "/joint_states"])
+            # The status went out long before this subscription: only the latch can deliver it.
+            time.sleep(1.0)
+            _send_text(sock, json.dumps({"op": "subscribe", "subscriptions": [
+                {"id": subscription_id, "channelId": channels["/planner/status"]["id"]}]}))
+            status = deserialize_message(_first_message(sock, subscription_id), PlannerStatus)
+            assert status.state == "succeeded"
+            sock.close()
     finally:
         publisher.terminate()
         bridge.terminate()
