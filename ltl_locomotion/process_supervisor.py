@@ -145,12 +145,19 @@ class Supervisor:
                 return exit_record
         return None
 
-    def stop(self, sigint_timeout_s: float = 5.0, sigterm_timeout_s: float = 3.0) -> None:
-        """Stop every process: SIGINT, wait, SIGTERM, wait, SIGKILL; the stop_last ones after the rest."""
+    def stop(self, sigint_timeout_s: float = 5.0, sigterm_timeout_s: float = 3.0,
+             last_sigint_timeout_s: float = 60.0) -> None:
+        """Stop every process: SIGINT, wait, SIGTERM, wait, SIGKILL; the stop_last ones after the rest.
+
+        The stop_last ones (the recorder) hold data only they can still write: they get
+        ``last_sigint_timeout_s`` to drain and finish the bag, since a SIGTERM/SIGKILL while a busy
+        machine slows the drain would cut the bag's tail. A healthy recorder finishes in well
+        under a second, so the longer grace costs nothing unless it is needed.
+        """
         first = [running for running in self._running if not running.spec.stop_last]
         last = [running for running in self._running if running.spec.stop_last]
-        for group in (first, last):
-            self._stop_group(group, sigint_timeout_s, sigterm_timeout_s)
+        self._stop_group(first, sigint_timeout_s, sigterm_timeout_s)
+        self._stop_group(last, max(sigint_timeout_s, last_sigint_timeout_s), sigterm_timeout_s)
         for running in self._running:
             running.relay.join(timeout=1.0)
         self.poll_exits()

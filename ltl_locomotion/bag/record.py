@@ -81,10 +81,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         node.subscriber.drain()
     finally:
         writer_thread.stop_and_finish()
+        lost = node.subscriber.messages_lost
         node.get_logger().info(
             f"bag '{args.output}' finished: {writer.message_count} messages on "
-            f"{len(node.subscriber.subscribed_topics)} topics"
+            f"{len(node.subscriber.subscribed_topics)} topics, {sum(lost.values())} lost "
+            "(gaps in the publishers' sequence numbers)"
         )
+        for topic, count in sorted(lost.items()):
+            node.get_logger().warning(f"'{topic}': {count} messages published while recording never reached the bag")
         node.destroy_node()
         rclpy.try_shutdown()
     return 0
