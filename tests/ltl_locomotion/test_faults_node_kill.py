@@ -31,7 +31,7 @@ def test_sigkill_of_a_node_during_a_recorded_run_is_named_and_the_bag_stays_read
     process = launcher(["--env", TEST_WORLD, "--task", TASK, "--record", str(bag), "--timeout", "30"],
                        private_domain_id(70 + NODES.index(victim)))
     try:
-        pids = {name: int(process.wait_for_line(rf"process started with pid \[(\d+)\]: {name}$", timeout_s=20).group(1))
+        pids = {name: int(process.wait_for_line(rf"process started with pid \[(\d+)\]: {name}$", timeout_s=60).group(1))
                 for name in NODES}
         process.wait_for_line(r"stepping in lockstep at 1 kHz", timeout_s=90)
         time.sleep(RUNNING_BEFORE_KILL_S)

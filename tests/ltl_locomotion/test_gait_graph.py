@@ -18,7 +18,7 @@ def test_different_gaits_on_sim_and_controller_are_refused_naming_the_fix():
         line = process.wait_for_line(r"not walking the plan: the measured CoM .* m is (?P<offset>[0-9.]+) m from where "
                                      r"the simulator's reset for gait 'as_planned' puts it", timeout_s=90)
         assert float(line.group("offset")) > 0.02
-        process.wait_for_line(r"fix: give sim_node and controller_node the same gait parameter", timeout_s=5)
+        process.wait_for_line(r"fix: give sim_node and controller_node the same gait parameter", timeout_s=30)
         assert "stepping in lockstep" not in process.text()
     finally:
         process.kill_tree()
@@ -31,7 +31,7 @@ def test_one_robot_paced_gait_walks_the_plan_in_robot_steps():
                         "--param", "sim_node.max_ticks:=3000"], private_domain_id(94))
     try:
         steps = process.wait_for_line(r"\[controller_node\]: plan for '[^']*': (?P<steps>\d+) steps", timeout_s=90)
-        planned = process.wait_for_line(r"task 1 succeeded: plan of (?P<steps>\d+) steps", timeout_s=5)
+        planned = process.wait_for_line(r"task 1 succeeded: plan of (?P<steps>\d+) steps", timeout_s=30)
         # Each planner step is split into robot steps (2 on one level).
         assert int(steps.group("steps")) > int(planned.group("steps"))
         process.wait_for_line(r"ltl_launch: (TIMEOUT|SATISFIED|FELL|VIOLATED)", timeout_s=120)

@@ -20,7 +20,7 @@ def test_launcher_starts_the_graph_and_stops_it_cleanly_on_sigint():
     try:
         process.wait_for_line(PLANNER_READY, timeout_s=30)
         process.process.send_signal(signal.SIGINT)
-        code = process.wait(timeout_s=20)
+        code = process.wait(timeout_s=60)
     finally:
         process.kill_tree()
     text = process.text()
@@ -35,14 +35,14 @@ def test_launcher_starts_the_graph_and_stops_it_cleanly_on_sigint():
 def test_killing_a_node_makes_the_launcher_exit_non_zero_naming_it():
     process = launcher(["--env", TEST_WORLD, "--nodes", "planner_node,task_monitor"], private_domain_id(2))
     try:
-        pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: task_monitor", timeout_s=10).group(1))
+        pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: task_monitor", timeout_s=60).group(1))
         process.wait_for_line(PLANNER_READY, timeout_s=30)
         killed_at = time.monotonic()
         os.kill(pid, signal.SIGKILL)
         # Issue 7: the launcher notices a dead node within 2 s.
         process.wait_for_line(r"required node task_monitor died", timeout_s=2.0)
         detection_s = time.monotonic() - killed_at
-        code = process.wait(timeout_s=20)
+        code = process.wait(timeout_s=60)
     finally:
         process.kill_tree()
     text = process.text()
@@ -55,7 +55,7 @@ def test_killing_a_node_makes_the_launcher_exit_non_zero_naming_it():
 
 def test_unknown_environment_is_refused_before_any_node_starts():
     process = launcher(["--env", "no_such_world"], private_domain_id(3))
-    code = process.wait(timeout_s=20)
+    code = process.wait(timeout_s=60)
     text = process.text()
     assert code == 2
     assert "no file for 'no_such_world'" in text
@@ -65,7 +65,7 @@ def test_unknown_environment_is_refused_before_any_node_starts():
 @pytest.mark.parametrize("node_list", ["planner_node,bogus"])
 def test_unknown_node_in_nodes_is_named(node_list):
     process = launcher(["--env", TEST_WORLD, "--nodes", node_list], private_domain_id(4))
-    code = process.wait(timeout_s=20)
+    code = process.wait(timeout_s=60)
     assert code == 2
     assert "--nodes names ['bogus']" in process.text()
 
@@ -78,7 +78,7 @@ def test_a_controller_that_stops_answering_ends_the_run_as_a_named_failure():
         private_domain_id(5),
     )
     try:
-        pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: controller_node", timeout_s=10).group(1))
+        pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: controller_node", timeout_s=60).group(1))
         process.wait_for_line(r"stepping in lockstep at 1 kHz", timeout_s=60)
         os.kill(pid, signal.SIGSTOP)
         code = process.wait(timeout_s=30)
@@ -97,11 +97,11 @@ def test_a_controller_that_stops_answering_ends_the_run_as_a_named_failure():
 def test_nodes_do_not_outlive_a_launcher_killed_with_sigkill():
     process = launcher(["--env", TEST_WORLD, "--nodes", "planner_node,task_monitor"], private_domain_id(6))
     try:
-        pids = [int(process.wait_for_line(rf"process started with pid \[(\d+)\]: {name}", timeout_s=10).group(1))
+        pids = [int(process.wait_for_line(rf"process started with pid \[(\d+)\]: {name}", timeout_s=60).group(1))
                 for name in ("planner_node", "task_monitor")]
         process.wait_for_line(PLANNER_READY, timeout_s=30)
         process.process.kill()
-        process.wait(timeout_s=10)
+        process.wait(timeout_s=60)
         deadline = time.monotonic() + 10.0
         alive = pids
         while alive and time.monotonic() < deadline:

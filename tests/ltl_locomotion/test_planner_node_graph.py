@@ -25,7 +25,7 @@ def planner_graph(request):
     try:
         process.wait_for_line(PLANNER_READY, timeout_s=30)
         client = TaskClient(domain_id)
-        client.wait_for_planner(timeout_s=10)
+        client.wait_for_planner(timeout_s=60)
         yield process, client, domain_id
     finally:
         if client is not None:

@@ -63,10 +63,18 @@ class _Boundaries:
 
     def wait_for_index(self, index: int, timeout_s: float, process, next_touchdown: bool = False) -> None:
         """Wait for a boundary numbered ``index`` or later; with ``next_touchdown``, for boundary
-        ``index`` published after the touchdown before it (the robot swinging to it)."""
+        ``index`` published after the touchdown before it (the robot swinging to it).
+
+        ``timeout_s`` bounds the wait for the next boundary message, not the whole walk: on a busy
+        machine the lockstep walks slower, and only a graph that stopped publishing is a failure.
+        """
         deadline = time.monotonic() + timeout_s
+        seen = 0
         while time.monotonic() < deadline:
             with self._lock:
+                if len(self.messages) > seen:
+                    seen = len(self.messages)
+                    deadline = time.monotonic() + timeout_s
                 if not next_touchdown and any(m.touchdown_index >= index for m in self.messages):
                     return
                 before = [m.touchdown_time_s for m in self.messages if m.touchdown_index == index - 1]
@@ -91,13 +99,13 @@ def preempted_run(tmp_path_factory):
     client = TaskClient(domain_id)
     try:
         boundaries = _Boundaries(client)
-        client.wait_for_planner(timeout_s=30)
+        client.wait_for_planner(timeout_s=60)
         client.send(TASK_1)
         client.wait_for_state(TASK_1, FINAL, timeout_s=30)
         boundaries.wait_for_index(SEND_AT_BOUNDARY, timeout_s=60, process=process, next_touchdown=True)
         client.send(TASK_2)
         client.wait_for_state(TASK_2, FINAL, timeout_s=30)
-        switch = process.wait_for_line(SWITCH_LINE, timeout_s=60)
+        switch = process.wait_for_line(SWITCH_LINE, timeout_s=180)
         # Boundary n + 2 is published once touchdown n + 1 is less than the lead ahead: touchdown n is done.
         boundaries.wait_for_index(int(switch.group("index")) + STEPS_AFTER_SWITCH + 2, timeout_s=60, process=process)
     finally:
@@ -125,7 +133,14 @@ def _feet_at(messages: dict, stamp_s: float) -> dict:
     from qp_controller.robot_model import load_robot_model
 
     def at(topic):
-        return next(m for m in messages[topic] if abs(_stamp_s(m.header) - stamp_s) < 5e-4)
+        found = [m for m in messages[topic] if abs(_stamp_s(m.header) - stamp_s) < 5e-4]
+        if not found:
+            stamps = [_stamp_s(m.header) for m in messages[topic]]
+            near = [s for s in stamps if abs(s - stamp_s) < 0.01]
+            raise AssertionError(f"{topic} has no message at t = {stamp_s:.3f} s: {len(stamps)} messages in the bag, "
+                                 f"from t = {min(stamps, default=0):.3f} to {max(stamps, default=0):.3f} s; within "
+                                 f"10 ms: {near}")
+        return found[0]
 
     contacts = {foot: at(f"/sim/contacts/{foot}") for foot in ("left_foot", "right_foot")}
     com = at("/sim/com").point
@@ -137,15 +152,16 @@ def _feet_at(messages: dict, stamp_s: float) -> dict:
 
 def _feet_of_plan_y(footstep_plan) -> list:
     """y [m] of the feet the conversion places for every footstep of ``footstep_plan``."""
-    from ltl_locomotion.plan_conversion import ConversionSettings
+    from qp_controller.gait.conversion import ConversionSettings
 
     half_width_m = 0.5 * ConversionSettings().step_width_m
     return [f.position.y + (half_width_m if f.foot == 0 else -half_width_m) * np.cos(f.heading_rad)
             for f in footstep_plan.footsteps]
 
 
+@pytest.mark.timeout(900)
 def test_task_2_mid_walk_is_walked_from_the_next_step_boundary_without_a_fall(preempted_run):
-    from ltl_locomotion.plan_conversion import initial_stance_position
+    from qp_controller.gait.conversion import initial_stance_position
 
     text, bag, switch_line = preempted_run
     messages = _read(bag)

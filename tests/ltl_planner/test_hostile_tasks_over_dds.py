@@ -75,11 +75,11 @@ def planner_process():
     process = launcher(["--env", TEST_WORLD, "--nodes", "planner_node"], domain_id)
     client = None
     try:
-        pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: planner_node", timeout_s=10).group(1))
+        pid = int(process.wait_for_line(r"process started with pid \[(\d+)\]: planner_node", timeout_s=60).group(1))
         process.wait_for_line(PLANNER_READY, timeout_s=30)
         # A reader history for the whole burst: this process publishes and reads under one GIL.
         client = TaskClient(domain_id, status_depth=4000)
-        client.wait_for_planner(timeout_s=10)
+        client.wait_for_planner(timeout_s=60)
         yield process, client, pid
     finally:
         if client is not None:

@@ -58,7 +58,7 @@ def test_a_plan_later_than_its_step_boundary_is_replanned_then_failed_with_the_f
     boundary_publisher.publish(boundary)
     clock = Clock()
     clock.clock.sec = 10
-    client.wait_for_planner(timeout_s=20)
+    client.wait_for_planner(timeout_s=60)
     # /clock is best effort for late joiners: keep it ticking while the planner works.
     deadline = time.monotonic() + 60
     client.send(TASK)

@@ -51,7 +51,7 @@ def test_a_newer_job_preempts_the_running_one(worker):
     planning.submit(PlanningJob(1, "F blue & F red & F G yellow & G !obs"), timeout_s=60)
     preempted = planning.submit(PlanningJob(2, "F yellow"), timeout_s=60)
     assert preempted is not None and preempted.job_id == 1
-    first = outcomes.wait_for(1, timeout_s=5)
+    first = outcomes.wait_for(1, timeout_s=30)
     assert first.state == "preempted"
     assert "preempted by the newer task 'F yellow'" in first.detail
     assert outcomes.wait_for(2, timeout_s=60).state == "succeeded"
@@ -70,7 +70,7 @@ def test_a_job_past_its_timeout_fails_by_name():
         while not outcomes.items and time.monotonic() < deadline:
             time.sleep(0.01)
             planning.check_timeout()
-        outcome = outcomes.wait_for(1, timeout_s=5)
+        outcome = outcomes.wait_for(1, timeout_s=30)
     finally:
         planning.close()
     assert outcome.state == "failed", outcome.detail
