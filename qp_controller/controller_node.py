@@ -42,6 +42,8 @@ from std_msgs.msg import Header
 
 from ltl_locomotion.take_loop_node import TakeLoop
 from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan, SimDiagnostics, StepBoundary
+from ltl_locomotion_msgs.msg import StepReport
+from qp_controller.step_report_node import STEP_REPORT_QOS, STEP_REPORT_TOPIC, NodeStepEvidence, step_report_message
 
 LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -140,6 +142,9 @@ class ControllerNode(Node):
         self._effort_publisher = self.create_publisher(JointState, "/controller/effort", LOCKSTEP_QOS)
         self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics", LOCKSTEP_QOS)
         self._boundary_publisher = self.create_publisher(StepBoundary, "/controller/step_boundary", LATCHED_QOS)
+        # One StepReport per touchdown: foothold, edge distances, swing clearance, DCM error.
+        self._step_report_publisher = self.create_publisher(StepReport, STEP_REPORT_TOPIC, STEP_REPORT_QOS)
+        self._step_evidence = NodeStepEvidence(self._controller.robot, self._environment)
         noop = lambda _message: None  # noqa: E731 (the take loop reads; no callback ever runs)
         self._joint_subscription = self.create_subscription(JointState, "/joint_states", noop, LOCKSTEP_QOS)
         self._odom_subscription = self.create_subscription(Odometry, "/sim/odom", noop, LOCKSTEP_QOS)
@@ -367,6 +372,9 @@ class ControllerNode(Node):
         effort.name = list(torques)
         effort.effort = [float(torques[name]) for name in effort.name]
         self._effort_publisher.publish(effort)
+        # After the effort: a touchdown's evidence (~1-2 ms) must not delay the simulator's tick.
+        for report in self._step_evidence.after_tick(self._controller, observation, diagnostics):
+            self._step_report_publisher.publish(step_report_message(report))
         self._last_answered_ns = _stamp_ns(joint_state.header)
         self._ticks_answered += 1
         if self._ticks_answered % self._diagnostics_stride == 0:

@@ -16,15 +16,16 @@ import numpy as np
 
 from qp_controller.controller_config import FOOT_RADIUS_M
 from qp_controller.exceptions import QpControllerError
-from qp_controller.swing_trajectory import SwingTerrainSettings, padded_terrain_height_m
+from qp_controller.swing_trajectory import SwingTerrainSettings
 
 #: Along a search ray, the terrain jumping by more than this between two samples is an edge (a ramp
-#: rises at most 0.5 x EDGE_SEARCH_STEP_M = 2.5 mm between samples) [m].
+#: of the planner's steepest slope, 0.5, rises 1 cm between the 2 cm coarse samples) [m].
 EDGE_JUMP_M = 0.02
 #: How far around a foot an edge is searched; the distance is capped there [m].
 EDGE_SEARCH_RADIUS_M = 0.5
-#: Edge search resolution: spacing along each ray [m] and number of rays [-].
-EDGE_SEARCH_STEP_M = 0.005
+#: Edge search resolution: spacing along each ray [m] (after a first pass at COARSE_STEP_M) and number of rays [-].
+EDGE_SEARCH_STEP_M = 0.002
+COARSE_STEP_M = 0.02
 EDGE_SEARCH_RAYS = 32
 #: The swing's minimum clearance is taken between these fractions of the swing's duration.
 SWING_WINDOW = (0.15, 0.85)
@@ -33,6 +34,9 @@ SWING_SAMPLES_CHECKED = 120
 #: Terrain higher than the lower end's level by more than this is an obstacle to the swing [m]
 #: (qp_controller.gait.swing_check.LEVEL_TOLERANCE_M).
 SWING_LEVEL_TOLERANCE_M = 0.005
+# Eight directions, as padded_terrain_height_m probes them.
+_UNIT_RING = np.column_stack([np.cos(np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)),
+                              np.sin(np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False))])
 
 
 class StepEvidenceError(QpControllerError):
@@ -98,7 +102,8 @@ class StepReport:
     *_edge_distance_m: horizontal distance from the foot to the nearest edge of the terrain it
     stands on: where the height jumps by more than EDGE_JUMP_M between two samples 5 mm apart (a
     riser, a side drop; a ramp does not), an obstacle's footprint or the world edge, searched on
-    EDGE_SEARCH_RAYS rays and capped at edge_search_radius_m (resolution 5 mm).
+    EDGE_SEARCH_RAYS rays and capped at edge_search_radius_m (the first sample past the edge, at
+    most EDGE_SEARCH_STEP_M beyond it; rays 11° apart can miss a corner by ~r·0.1).
     swing_min_clearance_m: the foot sphere's bottom above the highest terrain within pad_m of its
     centre, where that terrain is higher than the lower end's level (a riser, the edge stepped
     off), over the samples of SWING_WINDOW that are at least pad_m from both ends
@@ -144,11 +149,8 @@ def _finite_or_none(value):
     return float(value) if isinstance(value, (int, float)) and math.isfinite(value) else None
 
 
-def edge_distance_m(terrain: TerrainGeometry, foot_in_world, radius_m: float = EDGE_SEARCH_RADIUS_M) -> float:
-    """Horizontal distance from ``foot_in_world`` to the nearest edge of the terrain it stands on
-    (StepReport) [m], capped at ``radius_m``; 0 when the foot itself stands on an obstacle."""
-    x0, y0 = float(foot_in_world[0]), float(foot_in_world[1])
-    radii = np.arange(0.0, radius_m + 1e-9, EDGE_SEARCH_STEP_M)
+def _first_edge_radius(terrain: TerrainGeometry, x0: float, y0: float, radii: np.ndarray) -> float | None:
+    """The smallest of ``radii`` at which some ray from (x0, y0) meets an edge (None: none)."""
     angles = np.linspace(0.0, 2.0 * np.pi, EDGE_SEARCH_RAYS, endpoint=False)
     xs = x0 + np.outer(np.cos(angles), radii)
     ys = y0 + np.outer(np.sin(angles), radii)
@@ -157,9 +159,24 @@ def edge_distance_m(terrain: TerrainGeometry, foot_in_world, radius_m: float = E
     edge[:, 1:] = np.abs(np.diff(heights, axis=1)) > EDGE_JUMP_M
     if terrain.blocked is not None:
         edge |= np.asarray(terrain.blocked(xs, ys), dtype=bool)
-    # Along each ray, the first edge sample; the distance is where it begins.
     hits = np.nonzero(edge.any(axis=0))[0]
-    return float(radii[hits[0]]) if len(hits) else float(radius_m)
+    return float(radii[hits[0]]) if len(hits) else None
+
+
+def edge_distance_m(terrain: TerrainGeometry, foot_in_world, radius_m: float = EDGE_SEARCH_RADIUS_M) -> float:
+    """Horizontal distance from ``foot_in_world`` to the nearest edge of the terrain it stands on
+    (StepReport) [m], capped at ``radius_m``; 0 when the foot itself stands on an obstacle.
+
+    Searched at COARSE_STEP_M, then again at EDGE_SEARCH_STEP_M over the last coarse interval (a
+    ramp rises at most 0.5 x COARSE_STEP_M between coarse samples, well under EDGE_JUMP_M)."""
+    x0, y0 = float(foot_in_world[0]), float(foot_in_world[1])
+    coarse = _first_edge_radius(terrain, x0, y0, np.arange(0.0, radius_m + 1e-9, COARSE_STEP_M))
+    if coarse is None:
+        return float(radius_m)
+    if coarse == 0.0:
+        return 0.0
+    fine = _first_edge_radius(terrain, x0, y0, np.arange(coarse - COARSE_STEP_M, coarse + 1e-9, EDGE_SEARCH_STEP_M))
+    return coarse if fine is None else fine
 
 
 def swing_min_clearance(terrain: TerrainGeometry, times_s: np.ndarray, path_in_world: np.ndarray,
@@ -173,20 +190,20 @@ def swing_min_clearance(terrain: TerrainGeometry, times_s: np.ndarray, path_in_w
     if len(inside) == 0:
         return float("nan"), float("nan")
     inside = inside[:: max(1, int(np.ceil(len(inside) / SWING_SAMPLES_CHECKED)))]
+    x, y, z = path_in_world[inside, 0], path_in_world[inside, 1], path_in_world[inside, 2]
+    far = ((np.hypot(x - lift_off_in_world[0], y - lift_off_in_world[1]) >= pad_m)
+           & (np.hypot(x - landed_in_world[0], y - landed_in_world[1]) >= pad_m))
+    # The highest terrain at the centre and on a ring of eight points pad_m around it, as
+    # qp_controller.swing_trajectory.padded_terrain_height_m, in one vectorised call.
+    ring = np.vstack([[0.0, 0.0], pad_m * _UNIT_RING])
+    highest = np.max(terrain.height_at(x[:, None] + ring[:, 0], y[:, None] + ring[:, 1]), axis=1)
     lower_m = min(float(lift_off_in_world[2]), float(landed_in_world[2])) - FOOT_RADIUS_M
-    best, best_phase = float("inf"), float("nan")
-    height = terrain.height_scalar
-    for i in inside:
-        x, y, z = (float(v) for v in path_in_world[i])
-        near_start = math.hypot(x - lift_off_in_world[0], y - lift_off_in_world[1]) < pad_m
-        near_end = math.hypot(x - landed_in_world[0], y - landed_in_world[1]) < pad_m
-        if near_start or near_end:
-            continue
-        highest = padded_terrain_height_m(height, x, y, pad_m)
-        clearance = z - FOOT_RADIUS_M - highest
-        if highest > lower_m + SWING_LEVEL_TOLERANCE_M and clearance < best:
-            best, best_phase = clearance, float(phases[i])
-    return best, best_phase
+    clearance = z - FOOT_RADIUS_M - highest
+    counted = far & (highest > lower_m + SWING_LEVEL_TOLERANCE_M)
+    if not counted.any():
+        return float("inf"), float("nan")
+    best = int(np.argmin(np.where(counted, clearance, np.inf)))
+    return float(clearance[best]), float(phases[inside[best]])
 
 
 class StepEvidence:
@@ -205,6 +222,8 @@ class StepEvidence:
         self._times: list[float] = []
         self._path: list[tuple[float, float, float]] = []
         self._swing_foot: str | None = None
+        # (foothold, its edge distance) of the last touchdown: the next step's stance foot.
+        self._last_landed: tuple[np.ndarray, float] | None = None
         self.reports: list[StepReport] = []
 
     def add_swing_sample(self, time_s: float, foot: str, position_in_world) -> None:
@@ -242,6 +261,13 @@ class StepEvidence:
         self._path.clear()
         self._swing_foot = None
         dcm_error = np.asarray(record.dcm_error_in_world, dtype=float)[:2]
+        landed_edge_m = edge_distance_m(terrain, landed, self._radius_m)
+        stance = np.asarray(record.stance_foothold_in_world, dtype=float)
+        if self._last_landed is not None and np.allclose(self._last_landed[0], stance, atol=1e-9):
+            stance_edge_m = self._last_landed[1]  # the stance foot has not moved since it landed
+        else:
+            stance_edge_m = edge_distance_m(terrain, stance, self._radius_m)
+        self._last_landed = (landed, landed_edge_m)
         report = StepReport(
             touchdown_index=int(record.touchdown_index),
             time_s=float(record.time_s),
@@ -253,8 +279,8 @@ class StepEvidence:
             foothold_error_horizontal_m=float(np.hypot(*(landed[:2] - planned[:2]))),
             foothold_error_vertical_m=float(landed[2] - planned[2]),
             landed_height_above_terrain_m=float(landed[2] - FOOT_RADIUS_M - terrain.height_scalar(landed[0], landed[1])),
-            landed_edge_distance_m=edge_distance_m(terrain, landed, self._radius_m),
-            stance_edge_distance_m=edge_distance_m(terrain, record.stance_foothold_in_world, self._radius_m),
+            landed_edge_distance_m=landed_edge_m,
+            stance_edge_distance_m=stance_edge_m,
             edge_search_radius_m=float(self._radius_m),
             swing_min_clearance_m=float(clearance_m),
             swing_min_clearance_phase=float(clearance_phase),

@@ -119,5 +119,13 @@ def nearest(pairs) -> LinkTerrainDistance | None:
     return best
 
 
+def monitor_for(backend) -> LegClearanceMonitor | None:
+    """A LegClearanceMonitor on ``backend``, or None for a backend without the closest-point query
+    (a test double): the simulator then reports no leg distance (NaN)."""
+    if not callable(getattr(backend, "closest_terrain_distances", None)):
+        return None
+    return LegClearanceMonitor(backend)
+
+
 __all__ = ["LEG_LINK_NAMES", "LegClearanceMonitor", "LegClearanceSettingsError", "LinkTerrainDistance",
-           "distance_or_nan", "nearest"]
+           "distance_or_nan", "monitor_for", "nearest"]

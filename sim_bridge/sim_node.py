@@ -37,6 +37,8 @@ from std_msgs.msg import Header
 from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor
 from ltl_locomotion.take_loop_node import TakeLoop
 from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, SimDiagnostics
+from sim_bridge.leg_clearance import monitor_for
+from sim_bridge.leg_clearance_message import leg_clearance_fields
 
 WORLD_FRAME_ID = "world"
 BASE_FRAME_ID = "base"
@@ -100,6 +102,8 @@ class SimNode(Node):
         self._max_ticks = int(parameter("max_ticks"))
         self._backend = backend_factory(str(parameter("environment")), bool(parameter("gui")))
         self._time_step_s = float(self._backend.time_step_s)
+        # Closest leg–terrain distance for /sim/diagnostics (adaptive stride, sim_bridge/leg_clearance.py).
+        self._leg_clearance = monitor_for(self._backend)
         self._lockstep = Lockstep(
             LockstepConfig(
                 time_step_ns=int(round(self._time_step_s * 1e9)),
@@ -236,6 +240,7 @@ class SimNode(Node):
     def _publish_diagnostics(self, detail: str = "") -> None:
         self._diagnostics_publisher.publish(
             SimDiagnostics(
+                **leg_clearance_fields(self._leg_clearance),
                 header=Header(stamp=_stamp(self._lockstep.stamp_ns()), frame_id=WORLD_FRAME_ID),
                 tick=self._lockstep.tick,
                 missed_commands=self._lockstep.missed_commands,
@@ -273,6 +278,8 @@ class SimNode(Node):
             while not self.stop_requested.is_set():
                 observation = self._backend.step(self._torques_nm)
                 self._lockstep.advance()
+                if self._leg_clearance is not None:
+                    self._leg_clearance.update(observation.time_s)
                 if not self._fell:
                     verdict = detect_fall(observation)
                     if verdict.fell:

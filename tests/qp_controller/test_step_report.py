@@ -23,9 +23,9 @@ FLAT = terrain_geometry(TerrainDescription())
 
 def test_edge_distance_is_the_riser_in_front_or_the_side_drop_whichever_is_nearer():
     # 0.1 m before the riser up to tread 2 (x = 1.0 m), 0.5 m from the sides.
-    assert edge_distance_m(STAIRS, (0.9, 0.0, 0.16)) == pytest.approx(0.1, abs=0.006)
+    assert edge_distance_m(STAIRS, (0.9, 0.0, 0.16)) == pytest.approx(0.1, abs=0.003)
     # 0.04 m from the side drop, 0.2 m from either riser.
-    assert edge_distance_m(STAIRS, (0.8, 0.46, 0.16)) == pytest.approx(0.04, abs=0.006)
+    assert edge_distance_m(STAIRS, (0.8, 0.46, 0.16)) == pytest.approx(0.04, abs=0.003)
     assert edge_distance_m(FLAT, (0.0, 0.0, 0.01)) == 0.5
 
 
@@ -34,7 +34,7 @@ def test_a_ramp_is_not_an_edge_but_an_obstacle_is():
     assert edge_distance_m(terrain_geometry(ramp), (0.5, 0.0, 0.16)) == 0.5
     obstacle = TerrainBox(centre_in_world=(1.0, 0.0, 0.5), half_extents_m=(0.1, 0.1, 0.5))
     with_obstacle = TerrainDescription(boxes=(obstacle,), height_function=lambda x, y: 0.0)
-    assert edge_distance_m(terrain_geometry(with_obstacle), (0.75, 0.0, 0.01)) == pytest.approx(0.15, abs=0.006)
+    assert edge_distance_m(terrain_geometry(with_obstacle), (0.75, 0.0, 0.01)) == pytest.approx(0.15, abs=0.003)
     assert edge_distance_m(terrain_geometry(with_obstacle), (1.0, 0.0, 0.01)) == 0.0
 
 
@@ -76,8 +76,8 @@ def test_a_report_joins_the_touchdown_and_the_swing_it_ended():
     assert report.foothold_error_horizontal_m == pytest.approx(0.05)
     assert report.foothold_error_vertical_m == pytest.approx(0.001)
     assert report.landed_height_above_terrain_m == pytest.approx(0.001)
-    assert report.landed_edge_distance_m == pytest.approx(0.17, abs=0.006)  # riser at x = 1.0
-    assert report.stance_edge_distance_m == pytest.approx(0.1, abs=0.006)  # first riser at x = 0.6
+    assert report.landed_edge_distance_m == pytest.approx(0.17, abs=0.003)  # riser at x = 1.0
+    assert report.stance_edge_distance_m == pytest.approx(0.1, abs=0.003)  # first riser at x = 0.6
     assert report.swing_min_clearance_m == pytest.approx(0.02, abs=1e-9)
     assert report.dcm_error_m == pytest.approx(0.05)
     assert math.isnan(report.leg_terrain_distance_m)
