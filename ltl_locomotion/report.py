@@ -4,9 +4,12 @@ The environment comes from the bag's /planner/environment (latched by planner_no
 overrides it.
 
 Prints one JSON summary (task, plan status, steps walked, fell, task satisfied on the recorded
-CoM trace, tracking errors, QP timing percentiles, real-time factor) and writes PNG plots into
-DIR (default: next to the bag, ``<bag stem>_report/``): top view of the planned vs the actual CoM
-path, tracking errors over time, automaton state over time.
+CoM trace, tracking errors, QP timing percentiles, real-time factor, the per-step evidence's
+extremes and how the run ended) and writes into DIR (default: next to the bag,
+``<bag stem>_report/``): steps.json (one /controller/step_report per touchdown, with the closest
+leg–terrain distance of /sim/diagnostics joined to it) and PNG plots: top view of the world (levels
+and stairs, regions, obstacles) under the planned and actual CoM paths and footholds with the end
+of the run marked, the per-step evidence, tracking errors over time, automaton state over time.
 
 "Task satisfied on the recorded CoM trace" is recomputed here: the task automaton reads the labels
 of every recorded /sim/com sample (ltl_planner.monitor.TaskMonitor, step boundaries from the
@@ -26,8 +29,10 @@ from ltl_locomotion.exceptions import BagContentError, LtlLocomotionError
 
 REPORT_TOPICS = (
     "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/sim/com", "/sim/diagnostics",
-    "/controller/diagnostics", "/task/progress", "/clock", "/planner/environment",
+    "/controller/diagnostics", "/task/progress", "/clock", "/planner/environment", "/controller/step_report",
 )
+# /sim/diagnostics reports the closest leg distance of the ticks since its previous report, this long [s].
+SIM_DIAGNOSTICS_PERIOD_S = 0.1
 
 
 def _stamp_s(header) -> float:
@@ -50,6 +55,8 @@ class RunRecord:
     clock_log_s: list = field(default_factory=list)
     # {"name", "path"} the planner published on /planner/environment, if recorded.
     environment: dict | None = None
+    # /controller/step_report messages, one per touchdown.
+    step_reports: list = field(default_factory=list)
 
 
 def read_run(bag_path: str) -> RunRecord:
@@ -78,6 +85,8 @@ def read_run(bag_path: str) -> RunRecord:
             record.progress.append(message)
         elif topic == "/planner/environment":
             record.environment = _environment_description(message.data)
+        elif topic == "/controller/step_report":
+            record.step_reports.append(message)
     return record
 
 
@@ -148,6 +157,108 @@ def offline_verdict(record: RunRecord, environment) -> tuple:
     return monitor.state().verdict, states
 
 
+def _finite_or_none(value):
+    value = float(value)
+    return value if np.isfinite(value) else None
+
+
+def _point(point) -> list:
+    return [float(point.x), float(point.y), float(point.z)]
+
+
+def _leg_distance(diagnostics) -> float:
+    # Bags recorded before SimDiagnostics carried it decode without the field.
+    return float(getattr(diagnostics, "min_leg_terrain_distance_m", float("nan")))
+
+
+def step_evidence(record: RunRecord) -> list[dict]:
+    """One dict per /controller/step_report (names as qp_controller.step_report.StepReport), with
+    ``leg_terrain_distance_m``: the least /sim/diagnostics min_leg_terrain_distance_m among the
+    reports whose window (the SIM_DIAGNOSTICS_PERIOD_S before their stamp) overlaps the step,
+    from the previous touchdown to this one (None: no leg within the simulator's search distance).
+    inf and NaN become None."""
+    windows = [(_stamp_s(d.header), _leg_distance(d)) for d in record.sim_diagnostics]
+    steps = []
+    previous_s = -np.inf
+    for message in record.step_reports:
+        time_s = _stamp_s(message.header)
+        near = [distance for stamp_s, distance in windows
+                if previous_s < stamp_s < time_s + SIM_DIAGNOSTICS_PERIOD_S and np.isfinite(distance)]
+        steps.append({
+            "touchdown_index": int(message.touchdown_index),
+            "time_s": time_s,
+            "foot": message.foot,
+            "step_index": int(message.step_index),
+            "planned_step": bool(message.planned_step),
+            "planned_foothold_in_world": _point(message.planned_foothold),
+            "landed_foothold_in_world": _point(message.landed_foothold),
+            "foothold_error_horizontal_m": _finite_or_none(message.foothold_error_horizontal_m),
+            "foothold_error_vertical_m": _finite_or_none(message.foothold_error_vertical_m),
+            "landed_height_above_terrain_m": _finite_or_none(message.landed_height_above_terrain_m),
+            "landed_edge_distance_m": _finite_or_none(message.landed_edge_distance_m),
+            "stance_edge_distance_m": _finite_or_none(message.stance_edge_distance_m),
+            "edge_search_radius_m": _finite_or_none(message.edge_search_radius_m),
+            "swing_min_clearance_m": _finite_or_none(message.swing_min_clearance_m),
+            "swing_min_clearance_phase": _finite_or_none(message.swing_min_clearance_phase),
+            "dcm_error_in_world": [float(message.dcm_error.x), float(message.dcm_error.y)],
+            "dcm_error_m": _finite_or_none(message.dcm_error_m),
+            "leg_terrain_distance_m": min(near) if near else None,
+        })
+        previous_s = time_s
+    return steps
+
+
+def _extreme(steps: list[dict], key: str, pick=min):
+    values = [step[key] for step in steps if step[key] is not None]
+    if not values:
+        return None
+    best = pick(range(len(values)), key=lambda i: values[i])
+    chosen = [step for step in steps if step[key] is not None][best]
+    return {"value": values[best], "touchdown_index": chosen["touchdown_index"], "time_s": chosen["time_s"]}
+
+
+def evidence_summary(record: RunRecord, steps: list[dict]) -> dict:
+    """The per-step evidence's extremes (each with the step where it occurred) and the run's closest
+    leg–terrain pair from /sim/diagnostics."""
+    closest = None
+    for message in record.sim_diagnostics:
+        if np.isfinite(_leg_distance(message)) and (closest is None or _leg_distance(message) < _leg_distance(closest)):
+            closest = message
+    return {
+        "steps_reported": len(steps),
+        "max_foothold_error_horizontal_m": _extreme(steps, "foothold_error_horizontal_m", max),
+        "max_landed_height_above_terrain_m": _extreme(steps, "landed_height_above_terrain_m", max),
+        "min_landed_edge_distance_m": _extreme(steps, "landed_edge_distance_m"),
+        "min_stance_edge_distance_m": _extreme(steps, "stance_edge_distance_m"),
+        "min_swing_clearance_m": _extreme(steps, "swing_min_clearance_m"),
+        "max_dcm_error_m": _extreme(steps, "dcm_error_m", max),
+        "min_leg_terrain_distance_m": None if closest is None else {
+            "value": float(closest.min_leg_terrain_distance_m), "link": closest.closest_leg_link,
+            "time_s": float(closest.closest_leg_time_s),
+            "point_on_terrain_in_world": _point(closest.closest_leg_point_on_terrain),
+        },
+    }
+
+
+def run_end(record: RunRecord) -> dict:
+    """How and where the run ended: ``how`` is "fell", "violated", "satisfied" or "ended" (the bag
+    stops with the task pending), at the last recorded CoM sample (the first one past the fall)."""
+    fall = next((d for d in record.sim_diagnostics if d.fell), None)
+    verdict = record.progress[-1].verdict if record.progress else ""
+    if fall is not None:
+        how, detail, time_s = "fell", fall.detail, _stamp_s(fall.header)
+    elif verdict in ("violated", "satisfied"):
+        how, detail, time_s = verdict, record.progress[-1].task, _stamp_s(record.progress[-1].header)
+    else:
+        how, detail = "ended", f"task {verdict or 'not monitored'} when the recording stopped"
+        time_s = record.com_time_s[-1] if record.com_time_s else 0.0
+    position = None
+    if record.com_time_s:
+        index = int(np.searchsorted(np.asarray(record.com_time_s), time_s))
+        position = list(record.com_position_in_world[min(index, len(record.com_time_s) - 1)])
+    return {"how": how, "detail": detail, "time_s": float(time_s), "com_in_world": position}
+
+
 def summarise(record: RunRecord, bag_path: str, environment=None, offline=None) -> dict:
     """The JSON summary of one run."""
     if not record.statuses and record.footsteps is None:
@@ -191,6 +302,8 @@ def summarise(record: RunRecord, bag_path: str, environment=None, offline=None) 
         "real_time_factor": rtf_wall,
         "com_samples": len(record.com_time_s),
         "controller_messages": len(record.controller),
+        "end": run_end(record),
+        "step_evidence": evidence_summary(record, step_evidence(record)),
     }
     return summary
 
@@ -237,7 +350,11 @@ def main(argv=None) -> int:
     out_dir = Path(options.out) if options.out else Path(options.bag).with_name(Path(options.bag).stem + "_report")
     from ltl_locomotion.report_plots import write_plots
 
-    summary["plots"] = [str(path) for path in write_plots(record, states, out_dir)]
+    steps = step_evidence(record)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "steps.json").write_text(json.dumps(steps, indent=1) + "\n", encoding="utf-8")
+    summary["steps_file"] = str(out_dir / "steps.json")
+    summary["plots"] = [str(path) for path in write_plots(record, states, out_dir, environment, steps, summary["end"])]
     print(json.dumps(summary, indent=2, default=float))
     return 0
 
