@@ -8,7 +8,7 @@ See docs/automaton.md for the syntax, the finite-trace semantics and the limits.
 """
 
 from ltl_planner.automaton.bdd import MAX_BDD_NODES
-from ltl_planner.automaton.dfa import Dfa
+from ltl_planner.automaton.dfa import MAX_TABLE_ENTRIES, MAX_TABLE_PROPOSITIONS, Dfa
 from ltl_planner.automaton.exceptions import (
     AutomatonError,
     AutomatonUsageError,
@@ -20,7 +20,6 @@ from ltl_planner.automaton.parser import MAX_FORMULA_LENGTH, MAX_NESTING_DEPTH
 from ltl_planner.automaton.translate import (
     DEFAULT_TIMEOUT_S,
     MAX_EXPLORED_STATES,
-    MAX_PROPOSITIONS,
     translate,
 )
 
@@ -34,7 +33,8 @@ __all__ = [
     "MAX_EXPLORED_STATES",
     "MAX_FORMULA_LENGTH",
     "MAX_NESTING_DEPTH",
-    "MAX_PROPOSITIONS",
+    "MAX_TABLE_ENTRIES",
+    "MAX_TABLE_PROPOSITIONS",
     "TranslationLimitError",
     "UnsatisfiableFormulaError",
     "translate",

@@ -17,6 +17,8 @@ import time
 
 from ltl_planner.automaton import reference
 from ltl_planner.automaton.exceptions import ReferenceToolError, TranslationLimitError
+from ltl_planner.automaton.formula import AP, FormulaBuilder
+from ltl_planner.automaton.parser import parse
 from ltl_planner.automaton.translate import translate
 
 PAPER = {
@@ -143,6 +145,105 @@ def _side_by_side(cases: list, repeats: int) -> None:
           "trace is not a model); equal: same language on all non-empty words")
 
 
+BUCKETS = ((0, 2), (3, 5), (6, 8), (9, 10), (11, 12), (13, 20), (21, 50), (51, 1 << 30))
+"""Proposition-count buckets of the corpus summary (the issue's five, then larger)."""
+
+
+def read_corpus(path: str) -> list:
+    """``[(source, formula)]`` from a corpus file: one formula per line, ``# source: ...``
+    lines name where the following formulas come from, other ``#`` lines are comments."""
+    entries = []
+    source = "(unknown)"
+    with open(path, encoding="utf-8") as file:
+        for line in file:
+            text = line.strip()
+            if text.startswith("# source:"):
+                source = text[len("# source:"):].strip().split(" @ ")[0]
+            elif text and not text.startswith("#"):
+                entries.append((source, text))
+    return entries
+
+
+def _cpu_median(run, repeats: int) -> tuple:
+    """``(median CPU seconds, result)`` of ``run()``; repeated only while fast (< 0.2 s),
+    where one sample is noise."""
+    times = []
+    result = None
+    for _ in range(repeats):
+        start = time.process_time()
+        result = run()
+        times.append(time.process_time() - start)
+        if times[-1] > 0.2:
+            break
+    return statistics.median(times), result
+
+
+def _bucket_of(num_props: int) -> tuple:
+    return next(b for b in BUCKETS if b[0] <= num_props <= b[1])
+
+
+def _corpus(path: str, timeout_s: float, repeats: int) -> None:
+    """Ours vs MONA on every formula of the corpus, CPU time, with per-bucket medians."""
+    entries = read_corpus(path)
+    print(f"corpus {path}: {len(entries)} formulas; CPU time [ms] (ours: this process, "
+          f"median of up to {repeats} runs; MONA: the mona process, same); limit {timeout_s} s")
+    print(f"{'#':>3} {'props':>5} {'chars':>7} {'ours':>6} {'mona-1':>6} {'ours ms':>9} "
+          f"{'mona ms':>9} {'equal':>5}  source")
+    rows = []
+    for k, (source, formula) in enumerate(entries):
+        builder = FormulaBuilder()
+        parse(formula, builder)
+        props = tuple(sorted({n.name for n in builder.nodes if n.kind == AP}))
+        ours_ms = mona_ms = None
+        ours_text = mona_text = "-"
+        dfa = None
+        try:
+            seconds, dfa = _cpu_median(lambda: translate(formula, timeout_s=timeout_s), repeats)
+            ours_ms, ours_text = seconds * 1e3, str(dfa.num_states)
+        except TranslationLimitError as error:
+            ours_text = f"limit:{error.quantity.split()[0]}"
+        try:
+            seconds, mona = _cpu_median(
+                lambda: reference.mona_translate(formula, props, timeout_s), repeats)
+            mona_ms, mona_text = seconds * 1e3, str(mona.num_states - 1)
+        except ReferenceToolError as error:
+            mona = None
+            mona_text = "failed"
+            detail = str(error)
+        equal = "-"
+        if dfa is not None and mona is not None:
+            check = reference.compare(dfa, mona, traces=200)
+            equal = "yes" if check.equivalent and check.agree == check.traces else "NO"
+        rows.append((len(props), ours_ms, mona_ms, equal))
+        print(f"{k:>3} {len(props):>5} {len(formula):>7} {ours_text:>6} {mona_text:>6} "
+              f"{'-' if ours_ms is None else f'{ours_ms:.2f}':>9} "
+              f"{'-' if mona_ms is None else f'{mona_ms:.2f}':>9} {equal:>5}  {source}"
+              + (f"  ({detail[:80]})" if mona is None else ""))
+    print("\nper bucket, formulas both finished: median CPU ms ours / MONA (ratio MONA/ours); "
+          "finished ours, MONA; language mismatches")
+    print("| props | n | both | ours median ms | MONA median ms | MONA/ours | only ours | "
+          "only MONA | neither | mismatches |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for low, high in BUCKETS:
+        inside = [r for r in rows if low <= r[0] <= high]
+        if not inside:
+            continue
+        both = [r for r in inside if r[1] is not None and r[2] is not None]
+        only_ours = sum(r[1] is not None and r[2] is None for r in inside)
+        only_mona = sum(r[1] is None and r[2] is not None for r in inside)
+        neither = sum(r[1] is None and r[2] is None for r in inside)
+        mismatches = sum(r[3] == "NO" for r in inside)
+        label = f"{low}-{high}" if high < 1 << 30 else f"{low}+"
+        if both:
+            ours = statistics.median(r[1] for r in both)
+            mona = statistics.median(r[2] for r in both)
+            print(f"| {label} | {len(inside)} | {len(both)} | {ours:.2f} | {mona:.2f} | "
+                  f"{mona / ours:.2f} | {only_ours} | {only_mona} | {neither} | {mismatches} |")
+        else:
+            print(f"| {label} | {len(inside)} | 0 | - | - | - | {only_ours} | {only_mona} | "
+                  f"{neither} | {mismatches} |")
+
+
 def main(argv=None) -> int:
     """Print the benchmark numbers."""
     parser = argparse.ArgumentParser(prog="python -m ltl_planner.automaton.bench")
@@ -152,9 +253,20 @@ def main(argv=None) -> int:
     parser.add_argument("--step-calls", type=int, default=2_000_000)
     parser.add_argument("--timeout-s", type=float, default=60.0, help="per translation")
     parser.add_argument("--no-compare", action="store_true", help="skip ltlf2dfa/MONA")
+    parser.add_argument("--corpus", metavar="FILE",
+                        help="only compare with MONA on the formulas of FILE (e.g. "
+                             "bench/automaton/corpus.txt), CPU time per proposition bucket")
+    parser.add_argument("--corpus-repeats", type=int, default=3)
     parser.add_argument("--compare-big", action="store_true",
                         help="also compare the depth-6 U/R trees s0, s1 (MONA: out of memory, 13 s)")
     args = parser.parse_args(argv)
+    if args.corpus:
+        if not reference.available():
+            print("comparison: 'mona' (Debian package mona) and 'ltlf2dfa' (PyPI) are not both "
+                  "installed (see docs/automaton.md)")
+            return 1
+        _corpus(args.corpus, min(args.timeout_s, 30.0), args.corpus_repeats)
+        return 0
 
     print("formula                      states  median translate [ms]  target")
     for name, formula in PAPER.items():

@@ -1,41 +1,100 @@
 """The task automaton A_phi = (Q, 2^AP, h, q0, Q_S, Q_F) of paper Sec. II-C, with the
 level sets Q_0 = Q_F, Q_{i+1} of Sec. V used by the A* heuristic."""
 
-from ltl_planner.automaton.exceptions import AutomatonUsageError, UnsatisfiableFormulaError
+from functools import cached_property
 
+from ltl_planner.automaton.exceptions import AutomatonUsageError, UnsatisfiableFormulaError
+from ltl_planner.automaton.transitions import DENSE_STEP_PROPOSITIONS, TransitionDiagram
+
+
+MAX_TABLE_PROPOSITIONS = 16
+"""Most propositions for which :attr:`Dfa.table` (2^|AP| columns per state) is built."""
+
+MAX_TABLE_ENTRIES = 1 << 22
+"""Most entries (states x 2^|AP|) of :attr:`Dfa.table`, about 35 MB of tuples."""
 
 class Dfa:
-    """Minimal complete DFA over the letters 2^AP, stored as a dense table.
+    """Minimal complete DFA over the letters 2^AP, with symbolic transitions.
 
     A letter is a bitmask over :attr:`propositions`: bit i set means
-    ``propositions[i]`` is true.  ``table[q][mask]`` is h(q, letter).
+    ``propositions[i]`` is true.  The transitions are per-state decision
+    diagrams over the letter bits (:attr:`transitions`), so any number of
+    propositions is fine; ``table[q][mask]`` is the dense view of h(q, letter)
+    for small proposition sets.
 
     Attributes:
         formula: the LTL text it was translated from.
         propositions: sorted tuple of the formula's atomic propositions.
-        table: ``table[q][mask]`` successor state (tuple of tuples, read-only).
+        transitions: the :class:`TransitionDiagram` of h.
         initial: q0 (always 0).
         num_states: |Q|; states are ``0 .. num_states - 1``.
     """
 
-    def __init__(self, formula: str, propositions: tuple, table: tuple, accepting: tuple,
-                 initial: int = 0):
+    def __init__(self, formula: str, propositions: tuple, transitions: TransitionDiagram,
+                 accepting: tuple, initial: int = 0):
         self.formula = formula
         self.propositions = tuple(propositions)
-        self.table = table
+        self.transitions = transitions
         self.initial = initial
-        self.num_states = len(table)
+        self.num_states = transitions.num_states
         self._accepting = tuple(accepting)
         self._bit = {name: i for i, name in enumerate(self.propositions)}
         self._levels = self._compute_levels()
+        if not self._dense_step:
+            # An instance attribute, so the dense case keeps its one-lookup method.
+            self.step_mask = transitions.step
+
+    @property
+    def _dense_step(self) -> bool:
+        n = len(self.propositions)
+        return n <= DENSE_STEP_PROPOSITIONS and self.num_states << n <= MAX_TABLE_ENTRIES
+
+    @cached_property
+    def table(self) -> tuple:
+        """``table[q][mask]``: successor of q for every letter (tuple of tuples, read-only).
+
+        Built on first use from the decision diagrams.
+
+        Raises:
+            AutomatonUsageError: more than MAX_TABLE_PROPOSITIONS propositions or
+                more than MAX_TABLE_ENTRIES entries.
+        """
+        n = len(self.propositions)
+        entries = self.num_states << n
+        if n > MAX_TABLE_PROPOSITIONS or entries > MAX_TABLE_ENTRIES:
+            raise AutomatonUsageError(
+                n,
+                f"the dense table of this automaton would have 2^{n} columns x "
+                f"{self.num_states} states = {entries} entries, above the limit of "
+                f"2^{MAX_TABLE_PROPOSITIONS} columns (MAX_TABLE_PROPOSITIONS) and "
+                f"{MAX_TABLE_ENTRIES} entries (MAX_TABLE_ENTRIES); step with "
+                "dfa.step_mask(q, mask) or dfa.step(q, labels), and read the transitions "
+                "with dfa.guards() or dfa.transitions",
+            )
+        return tuple(tuple(row) for row in self.transitions.dense(n).tolist())
 
     def _compute_levels(self) -> tuple:
-        """Backward breadth-first search from Q_F: level i = fewest steps to Q_F (Sec. V)."""
-        predecessors = [set() for _ in range(self.num_states)]
-        for q, row in enumerate(self.table):
-            for t in set(row):
-                predecessors[t].add(q)
+        """Backward breadth-first search from Q_F: level i = fewest steps to Q_F (Sec. V).
+
+        Runs on the decision diagrams, not on successor lists (a state can have
+        exponentially many successors): a diagram node is labelled once, with the
+        smallest level of a state below it, and a state's level is one more than
+        its root's; linear in states + nodes."""
+        tr = self.transitions
+        num_nodes = len(tr.node_var)
+        # Parents in the diagrams: for a node, the nodes above it and the states
+        # whose root it is; for a state, the same for the leaf that names it.
+        node_parents = [[] for _ in range(num_nodes)]
+        leaf_parents = [[] for _ in range(self.num_states)]
+        node_roots = [[] for _ in range(num_nodes)]
+        leaf_roots = [[] for _ in range(self.num_states)]
+        for r in range(num_nodes):
+            for child in (tr.node_low[r], tr.node_high[r]):
+                (leaf_parents[~child] if child < 0 else node_parents[child]).append(r)
+        for q, root in enumerate(tr.roots):
+            (leaf_roots[~root] if root < 0 else node_roots[root]).append(q)
         levels = [None] * self.num_states
+        node_done = [False] * num_nodes
         frontier = [q for q in range(self.num_states) if self._accepting[q]]
         for q in frontier:
             levels[q] = 0
@@ -43,11 +102,27 @@ class Dfa:
         while frontier:
             level += 1
             nxt = []
+            # Nodes that reach a state of the frontier, first reached now.
+            stack = []
             for t in frontier:
-                for q in predecessors[t]:
+                for q in leaf_roots[t]:
                     if levels[q] is None:
                         levels[q] = level
                         nxt.append(q)
+                for r in leaf_parents[t]:
+                    if not node_done[r]:
+                        node_done[r] = True
+                        stack.append(r)
+            while stack:
+                r = stack.pop()
+                for q in node_roots[r]:
+                    if levels[q] is None:
+                        levels[q] = level
+                        nxt.append(q)
+                for parent in node_parents[r]:
+                    if not node_done[parent]:
+                        node_done[parent] = True
+                        stack.append(parent)
             frontier = nxt
         return tuple(levels)
 
@@ -55,8 +130,10 @@ class Dfa:
     def step_mask(self, q: int, mask: int) -> int:
         """h(q, letter) for the letter given as a bitmask over :attr:`propositions` (eq. 3).
 
-        The planner's fast path: one table lookup, no argument checks; ``mask``
-        must be in ``range(2 ** len(propositions))``.
+        The planner's fast path, no argument checks; ``mask`` must be in
+        ``range(2 ** len(propositions))``.  One dense-table lookup for small
+        proposition sets (DENSE_STEP_PROPOSITIONS); above, a walk down q's
+        decision diagram (replaced in ``__init__``).
         """
         return self.table[q][mask]
 
@@ -83,7 +160,7 @@ class Dfa:
             raise AutomatonUsageError(
                 q, f"state {q!r} is not a state of this automaton; states are 0..{self.num_states - 1}"
             )
-        return self.table[q][self.mask_of(labels)]
+        return self.step_mask(q, self.mask_of(labels))
 
     # -- state classes ----------------------------------------------------------
     def is_accepting(self, q: int) -> bool:
@@ -132,9 +209,27 @@ class Dfa:
             q = self.step(q, labels)
         return self._accepting[q]
 
+    def successors(self, q: int) -> tuple:
+        """The distinct successor states of q, sorted."""
+        return self.transitions.successors(q)
+
+    def guards(self) -> list:
+        """``[(q, t, cubes)]``: for each state q and successor t, disjoint cubes
+        ``(value, care)`` (letter m matches iff ``m & care == value``) covering the
+        letters from q to t; q and t in increasing order.  Any number of propositions."""
+        result = []
+        for q in range(self.num_states):
+            by_target: dict = {}
+            for t, value, care in self.transitions.cubes(q):
+                by_target.setdefault(t, []).append((value, care))
+            for t in sorted(by_target):
+                result.append((q, t, sorted(by_target[t], key=lambda c: (c[1], c[0]))))
+        return result
+
     def edges(self) -> list:
         """``[(q, t, masks)]``: for each state q and successor t, the sorted letters
-        (masks) leading from q to t; q and t in increasing order."""
+        (masks) leading from q to t; q and t in increasing order.  Needs the dense
+        :attr:`table` (raises AutomatonUsageError above its limits; use guards())."""
         result = []
         for q, row in enumerate(self.table):
             by_target: dict = {}
@@ -163,8 +258,9 @@ class Dfa:
         return to_text(self)
 
     def __repr__(self) -> str:
+        shown = self.formula if len(self.formula) <= 72 else self.formula[:72] + "..."
         return (
-            f"Dfa({self.formula!r}, states={self.num_states}, "
+            f"Dfa({shown!r}, states={self.num_states}, "
             f"propositions={self.propositions}, accepting={self.accepting_states}, "
             f"sinks={self.sink_states})"
         )

@@ -1,9 +1,10 @@
 """Symbolic edge guards: a small sum-of-products cover of a set of letters.
 
-The DFA stores transitions as a dense table; for display (CLI, Graphviz, HOA)
-the letters of each edge are written back as a Boolean formula over the
-propositions.  Prime implicants by Quine-McCluskey merging, then a greedy
-cover: exact-minimum covers are not needed for display, only correct ones.
+For display (CLI, Graphviz, HOA) the letters of each edge are written back as
+a Boolean formula over the propositions.  For small proposition sets (where
+the letters can be listed) prime implicants by Quine-McCluskey merging, then a
+greedy cover: exact-minimum covers are not needed for display, only correct
+ones.  Above, the paths of the state's decision diagram are the cubes.
 """
 
 
@@ -58,7 +59,11 @@ def quote_name(name: str) -> str:
 
 def guard_text(masks, propositions: tuple) -> str:
     """Guard as LTL text, e.g. ``"!green & red"`` or ``"true"``."""
-    cubes = cover(masks, len(propositions))
+    return cubes_text(cover(masks, len(propositions)), propositions)
+
+
+def cubes_text(cubes, propositions: tuple) -> str:
+    """The union of the cubes ``(value, care)`` as LTL text (``"false"`` if none)."""
     if not cubes:
         return "false"
     terms = []
@@ -77,7 +82,11 @@ def guard_text(masks, propositions: tuple) -> str:
 
 def guard_hoa(masks, num_bits: int) -> str:
     """Guard in HOA label syntax over proposition indices, e.g. ``"!0&1 | 2"``."""
-    cubes = cover(masks, num_bits)
+    return cubes_hoa(cover(masks, num_bits), num_bits)
+
+
+def cubes_hoa(cubes, num_bits: int) -> str:
+    """The union of the cubes ``(value, care)`` in HOA label syntax (``"f"`` if none)."""
     if not cubes:
         return "f"
     terms = []

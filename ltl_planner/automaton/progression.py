@@ -22,9 +22,11 @@ proposition, first in the variable order) and the state variables:
 * ``f R g``  -> ``P(g) & (P(f) | Y_{f R g})``
 
 The successor of a state S is S with every ``Y_f`` replaced by P(f) and N by
-true (reading a letter proves the rest was non-empty); cofactoring the result
-on the letter variables gives the successor for each of the 2^|AP| letters
-without enumerating them one by one.  A state is accepting iff it holds on the
+true (reading a letter proves the rest was non-empty).  Since the letter
+variables come first in the order, the result's top part is a decision
+diagram over the letters whose sub-BDDs are the successor states: the
+exploration (translate.py) reads the transitions off it, with no enumeration
+of the 2^|AP| letters.  A state is accepting iff it holds on the
 empty rest: N false, every ``Y_f`` true (end-of-trace rules: X, G, R, W true;
 X[!], F, U, M false).  The initial state is ``N & Y_phi``, never accepting.
 
@@ -39,7 +41,6 @@ merges whatever language-equivalent states remain.
 """
 
 from ltl_planner.automaton.bdd import TRUE, BddManager
-from ltl_planner.automaton.deadline import Deadline
 from ltl_planner.automaton.formula import (
     AND,
     FALSE,
@@ -62,18 +63,21 @@ exploration is larger)."""
 
 
 class Progression:
-    """Symbolic progression of one NNF formula; letters are bitmasks over ``propositions``.
+    """Symbolic progression of one NNF formula.
 
     Args:
         root: the formula in negation normal form.
-        propositions: sorted proposition names; bit i of a letter is propositions[i].
-        deadline: the translation's time bound (its formula names the limit errors).
+        letter_var: proposition name -> its BDD variable, ``0 .. len - 1`` (the
+            letter variables come first in the order).
+        bdd: the translation's BDD manager.  Several progressions may share it:
+            their state variables reuse the same indices, which is harmless
+            because BDDs of different progressions are never combined.
     """
 
-    def __init__(self, root: Node, propositions: tuple, deadline: Deadline):
-        self.bdd = BddManager(deadline)
-        self.num_letter_vars = len(propositions)
-        bit = {name: i for i, name in enumerate(propositions)}
+    def __init__(self, root: Node, letter_var: dict, bdd: BddManager):
+        self.bdd = bdd
+        self.num_letter_vars = len(letter_var)
+        bit = letter_var
         nodes = reachable_nodes(root)
         # State variables after the letter variables, so that cofactoring a
         # successor BDD on the letters leaves BDDs over state variables only.
@@ -137,7 +141,7 @@ class Progression:
         self._compose_cache: dict = {}
         self._care = self._implication_care_set(obligations)
         self._care_cache: dict = {}
-        self.initial = self._canonical(b.conj(nonempty, b.variable(self._var_of[root.id])))
+        self.initial = self.canonical(b.conj(nonempty, b.variable(self._var_of[root.id])))
 
     def _implication_care_set(self, obligations: dict) -> int:
         """Conjunction of ``!Y_f | Y_g`` over the obligation pairs with f => g.
@@ -162,23 +166,20 @@ class Progression:
                     care = b.conj(care, clause)
         return care
 
-    def _canonical(self, state: int) -> int:
-        # Memoised: most successors are states already seen.
+    def canonical(self, state: int) -> int:
+        """The state BDD conjoined with the implication clauses (same language;
+        memoised, since most successors are states already seen)."""
         result = self._care_cache.get(state)
         if result is None:
             result = self.bdd.conj(state, self._care)
             self._care_cache[state] = result
         return result
 
-    def check_deadline(self) -> None:
-        """Raise TranslationLimitError once the translation has run past timeout_s."""
-        self.bdd.check_deadline()
-
-    def successors(self, state: int) -> list:
-        """``[h(state, letter) for letter in range(2 ** |AP|)]`` as state BDDs."""
-        after = self.bdd.compose(state, self._substitution, self._compose_cache)
-        canonical = self._canonical
-        return [canonical(s) for s in self.bdd.cofactor_table(after, self.num_letter_vars)]
+    def after(self, state: int) -> int:
+        """The state after one letter, for all letters at once: a BDD whose top part
+        tests letter variables and whose sub-BDDs below them are the successor states
+        (before :meth:`canonical`)."""
+        return self.bdd.compose(state, self._substitution, self._compose_cache)
 
     def accepting(self, state: int) -> bool:
         """Whether the state holds on the empty rest of the trace (N false, all Y_f true)."""

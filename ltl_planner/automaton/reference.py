@@ -91,16 +91,24 @@ def to_ltlf2dfa_text(formula: str, propositions: tuple) -> str:
     return text[nnf.id]
 
 
+DENSE_BITS = 12
+"""Up to this many propositions MonaDfa also holds a dense table (as our Dfa does)."""
+
+
 @dataclass(frozen=True)
 class MonaDfa:
-    """MONA's DFA, as a dense table over our letters (bitmasks over our propositions).
+    """MONA's DFA over our letters (bitmasks over our propositions).
 
     Attributes:
         num_states: MONA's state count, its extra initial state 0 included.
-        table: ``table[q][mask]`` successor (int64 array, num_states x 2^|AP|).
+        table: ``table[q][mask]`` successor (int64 array, num_states x 2^|AP|), or
+            None above DENSE_BITS propositions.
         accepting: ``accepting[q]``.
-        mona_seconds: time of the ``mona`` run alone.
-        ltlf2dfa_seconds: ltlf2dfa's parse + MONA encoding + ``mona`` run.
+        mona_seconds: wall time of the ``mona`` run alone [s].
+        ltlf2dfa_seconds: ltlf2dfa's parse + MONA encoding + ``mona`` run [s].
+        cubes: ``cubes[q]``: MONA's transitions of q as ``(value, care, target)``
+            (letter m takes it iff ``m & care == value``).
+        mona_cpu_seconds: CPU time (user + system) of the ``mona`` process [s].
     """
 
     num_states: int
@@ -108,12 +116,24 @@ class MonaDfa:
     accepting: tuple
     mona_seconds: float
     ltlf2dfa_seconds: float
+    cubes: tuple = ()
+    mona_cpu_seconds: float = 0.0
+
+    def step(self, q: int, mask: int) -> int:
+        """MONA's successor of q for the letter ``mask``."""
+        if self.table is not None:
+            return int(self.table[q, mask])
+        for value, care, target in self.cubes[q]:
+            if mask & care == value:
+                return target
+        raise ReferenceToolError("mona", f"state {q} has no transition for letter {mask}",
+                                 "check the free-variable line of its output")
 
     def accepts(self, masks) -> bool:
         """Whether the word (a sequence of letter masks) is accepted, read from state 1."""
         q = 1
         for m in masks:
-            q = int(self.table[q, m])
+            q = self.step(q, m)
         return self.accepting[q]
 
 
@@ -127,22 +147,28 @@ def _parse_mona_output(output: str, num_props: int) -> tuple:
     free = re.search(r"DFA for formula with free variables:([^\n]*)", output)
     names = free.group(1).split() if free else []
     bits = [int(name[1:]) for name in names]  # "P3" -> bit 3
-    masks = np.arange(1 << num_props)
-    table = np.full((num_states, 1 << num_props), -1, dtype=np.int64)
+    cubes = [[] for _ in range(num_states)]
     for src, guard, dst in re.findall(r"State (\d+): ([01X]*) -> state (\d+)", output):
         value = care = 0
         for bit, ch in zip(bits, guard):
             if ch != "X":
                 care |= 1 << bit
                 value |= (ch == "1") << bit
-        table[int(src), (masks & care) == value] = int(dst)
-    if (table < 0).any():
-        raise ReferenceToolError("mona", "its transitions do not cover every letter",
-                                 "check the free-variable line of its output")
+        cubes[int(src)].append((value, care, int(dst)))
+    table = None
+    if num_props <= DENSE_BITS:
+        masks = np.arange(1 << num_props)
+        table = np.full((num_states, 1 << num_props), -1, dtype=np.int64)
+        for q, state_cubes in enumerate(cubes):
+            for value, care, target in state_cubes:
+                table[q, (masks & care) == value] = target
+        if (table < 0).any():
+            raise ReferenceToolError("mona", "its transitions do not cover every letter",
+                                     "check the free-variable line of its output")
     accepting = [False] * num_states
     for q in accepting_line.group(1).split():
         accepting[int(q)] = True
-    return num_states, table, tuple(accepting)
+    return num_states, table, tuple(accepting), tuple(tuple(c) for c in cubes)
 
 
 MONA_MEMORY_LIMIT_BYTES = 4 << 30
@@ -175,6 +201,7 @@ def mona_translate(formula: str, propositions: tuple, timeout_s: float = 300.0) 
         with open(path, "w", encoding="utf-8") as file:
             file.write(program)
         start = time.perf_counter()
+        children_before = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
             # Same flags as ltlf2dfa's own invocation.
             run = subprocess.run(["mona", "-q", "-u", "-w", path], capture_output=True,
@@ -184,6 +211,9 @@ def mona_translate(formula: str, propositions: tuple, timeout_s: float = 300.0) 
             raise ReferenceToolError("mona", f"no answer within {timeout_s} s",
                                      "give a larger timeout_s") from error
         mona_s = time.perf_counter() - start
+        children_after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    mona_cpu_s = (children_after.ru_utime - children_before.ru_utime
+                  + children_after.ru_stime - children_before.ru_stime)
     if run.returncode != 0:
         raise ReferenceToolError(
             "mona",
@@ -192,8 +222,8 @@ def mona_translate(formula: str, propositions: tuple, timeout_s: float = 300.0) 
             f"it is capped at {MONA_MEMORY_LIMIT_BYTES >> 30} GiB of address space; "
             "a failed allocation there means the formula needs more",
         )
-    num_states, table, accepting = _parse_mona_output(run.stdout, len(propositions))
-    return MonaDfa(num_states, table, accepting, mona_s, encode_s + mona_s)
+    num_states, table, accepting, cubes = _parse_mona_output(run.stdout, len(propositions))
+    return MonaDfa(num_states, table, accepting, mona_s, encode_s + mona_s, cubes, mona_cpu_s)
 
 
 @dataclass(frozen=True)
@@ -213,17 +243,29 @@ class Comparison:
 
 
 def compare(dfa, mona: MonaDfa, traces: int = 1000, seed: int = 0) -> Comparison:
-    """Exact language comparison on non-empty words, plus agreement on random traces."""
-    letters = 1 << len(dfa.propositions)
-    ours = np.asarray(dfa.table, dtype=np.int64)
+    """Exact language comparison on non-empty words, plus agreement on random traces.
+
+    The product of the two automata is explored over pairs of *cubes* (our
+    diagram paths against MONA's guards), so it needs no 2^|AP| letter scan.
+    """
+    ours = {}
+
+    def our_cubes(q: int) -> list:
+        if q not in ours:
+            ours[q] = dfa.transitions.cubes(q)
+        return ours[q]
+
+    def successor_pairs(q: int, r: int) -> set:
+        pairs = set()
+        for t, v1, c1 in our_cubes(q):
+            for v2, c2, u in mona.cubes[r]:
+                if (v1 ^ v2) & c1 & c2 == 0:
+                    pairs.add((t, u))
+        return pairs
+
     # Pairs reached by at least one letter: both must agree on acceptance.
-    seen = set()
-    frontier = []
-    for m in range(letters):
-        pair = (int(ours[dfa.initial, m]), int(mona.table[1, m]))
-        if pair not in seen:
-            seen.add(pair)
-            frontier.append(pair)
+    frontier = sorted(successor_pairs(dfa.initial, 1))
+    seen = set(frontier)
     equivalent = True
     while frontier and equivalent:
         nxt = []
@@ -231,12 +273,13 @@ def compare(dfa, mona: MonaDfa, traces: int = 1000, seed: int = 0) -> Comparison
             if dfa.is_accepting(q) != mona.accepting[r]:
                 equivalent = False
                 break
-            for t, u in set(zip(ours[q].tolist(), mona.table[r].tolist())):
-                if (t, u) not in seen:
-                    seen.add((t, u))
-                    nxt.append((t, u))
+            for pair in successor_pairs(q, r):
+                if pair not in seen:
+                    seen.add(pair)
+                    nxt.append(pair)
         frontier = nxt
     rng = random.Random(seed)
+    letters = 1 << len(dfa.propositions)
     agree = 0
     for _ in range(traces):
         word = [rng.randrange(letters) for _ in range(rng.randint(1, 10))]

@@ -1,6 +1,23 @@
 """Text, Graphviz and HOA v1 renderings of a :class:`~ltl_planner.automaton.dfa.Dfa`."""
 
-from ltl_planner.automaton.guards import guard_hoa, guard_text
+from ltl_planner.automaton.guards import cubes_hoa, cubes_text, guard_hoa, guard_text
+from ltl_planner.automaton.transitions import DENSE_STEP_PROPOSITIONS
+
+
+def _edges_of(dfa, hoa: bool) -> dict:
+    """``{q: [(t, guard text)]}``: small covers of the letters where they can be listed
+    (up to DENSE_STEP_PROPOSITIONS), else the decision diagram's paths."""
+    n = len(dfa.propositions)
+    edges_of: dict = {q: [] for q in range(dfa.num_states)}
+    if n <= DENSE_STEP_PROPOSITIONS:
+        for q, t, masks in dfa.edges():
+            text = guard_hoa(masks, n) if hoa else guard_text(masks, dfa.propositions)
+            edges_of[q].append((t, text))
+    else:
+        for q, t, cubes in dfa.guards():
+            text = cubes_hoa(cubes, n) if hoa else cubes_text(cubes, dfa.propositions)
+            edges_of[q].append((t, text))
+    return edges_of
 
 
 def _state_role(dfa, q: int) -> str:
@@ -22,9 +39,7 @@ def to_text(dfa) -> str:
     ]
     if dfa.is_unsatisfiable:
         lines.append("UNSATISFIABLE: the initial state is a sink; no finite trace satisfies the formula")
-    edges_of = {}
-    for q, t, masks in dfa.edges():
-        edges_of.setdefault(q, []).append((t, guard_text(masks, dfa.propositions)))
+    edges_of = _edges_of(dfa, hoa=False)
     for q in range(dfa.num_states):
         level = dfa.level(q)
         marks = ["initial"] if q == dfa.initial else []
@@ -63,8 +78,9 @@ def to_dot(dfa) -> str:
         elif dfa.is_sink(q):
             attrs += ["style=filled", "fillcolor=lightcoral"]
         lines.append(f"  {q} [{', '.join(attrs)}];")
-    for q, t, masks in dfa.edges():
-        lines.append(f'  {q} -> {t} [label="{_dot_escape(guard_text(masks, dfa.propositions))}"];')
+    for q, edges in _edges_of(dfa, hoa=False).items():
+        for t, guard in edges:
+            lines.append(f'  {q} -> {t} [label="{_dot_escape(guard)}"];')
     lines.append("}")
     return "\n".join(lines) + "\n"
 
@@ -89,9 +105,7 @@ def to_hoa(dfa) -> str:
         "properties: trans-labels explicit-labels state-acc deterministic complete",
         "--BODY--",
     ]
-    edges_of = {}
-    for q, t, masks in dfa.edges():
-        edges_of.setdefault(q, []).append((t, guard_hoa(masks, n)))
+    edges_of = _edges_of(dfa, hoa=True)
     for q in range(dfa.num_states):
         level = dfa.level(q)
         name = "sink" if level is None else f"level {level}"

@@ -39,10 +39,10 @@ def test_syntax_error_exits_2_with_one_message():
 
 
 def test_limit_error_exits_2():
-    names = " & ".join(f"p{i}" for i in range(20))
-    result = run_cli(names)
+    # "a, then b 15 steps later" remembers 15 letters: 2^15 states.
+    result = run_cli("F (a & " + "X " * 15 + "b)")
     assert result.returncode == 2
-    assert "needs 20 atomic propositions or more, above the limit of 12" in result.stderr
+    assert "needs 20001 automaton states or more, above the limit of 20000" in result.stderr
     assert "Traceback" not in result.stderr
 
 

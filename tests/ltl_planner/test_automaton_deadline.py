@@ -20,6 +20,11 @@ SLOW = {
     # 12 overlapping "red, then yellow i steps later" goals: BDD exploration
     # of tens of thousands of states.
     "exploration": " & ".join(f"F (red & {'X ' * i}yellow)" for i in range(1, 13)),
+    # 250 until-obligations over 257 propositions: the pairwise implication
+    # search of each operand, then products.
+    "implications": " & ".join(f"(p{i} U (q{i % 7} U X[!] p{i + 7}))" for i in range(250)),
+    # "Eventually each of 16 propositions": products of sub-automata up to 2^16 states.
+    "products": " & ".join(f"F p{i}" for i in range(16)),
     # The benchmark's complete depth-6 U/R tree s7 (minimal DFA: 15,115 states; 27 s
     # to reach the explored-states limit).
     "nested U/R": complete_tree(random.Random(7), PROPS8, 6, ("U", "R")),
@@ -73,7 +78,8 @@ def test_deadline_holds_on_a_busy_process():
 def test_minimisation_checks_the_deadline():
     expired = Deadline("F a", 0.0, time.monotonic() - 1.0)
     with pytest.raises(TranslationLimitError, match="ran out during minimisation"):
-        minimize([[0, 1], [1, 1]], [False, True], 0, expired)
+        # State 0 moves to 1 on bit 0; state 1 loops and accepts.
+        minimize([0, ~1], [0], [~0], [~1], [False, True], expired)
 
 
 def test_fast_formulas_are_unaffected_by_a_short_bound():

@@ -7,7 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ltl_planner.automaton import (
-    MAX_PROPOSITIONS,
+    MAX_TABLE_ENTRIES,
+    MAX_TABLE_PROPOSITIONS,
     AutomatonError,
     AutomatonUsageError,
     TranslationLimitError,
@@ -63,13 +64,38 @@ def test_exceptions_derive_from_the_package_base():
         assert issubclass(cls, AutomatonError)
 
 
-def test_too_many_propositions():
-    text = " | ".join(f"p{i}" for i in range(MAX_PROPOSITIONS + 1))
-    with pytest.raises(TranslationLimitError) as info:
-        translate(text)
-    assert info.value.value == MAX_PROPOSITIONS + 1
-    assert f"needs {MAX_PROPOSITIONS + 1} atomic propositions or more, above the limit of " \
-           f"{MAX_PROPOSITIONS}" in str(info.value)
+def test_many_propositions_need_no_dense_table():
+    n = 40
+    dfa = translate(" | ".join(f"p{i}" for i in range(n)))
+    assert len(dfa.propositions) == n and dfa.num_states == 3
+    bit = {p: 1 << i for i, p in enumerate(dfa.propositions)}
+    assert dfa.is_accepting(dfa.step_mask(dfa.initial, bit["p37"]))
+    assert dfa.is_sink(dfa.step_mask(dfa.initial, 0))
+    # The state's diagram tests each proposition at most once.
+    assert len(dfa.transitions.node_var) == n
+    guards = {t: cubes for q, t, cubes in dfa.guards() if q == dfa.initial}
+    assert len(guards[dfa.step_mask(dfa.initial, 0)]) == 1  # the one all-false cube
+    assert len(guards[dfa.step_mask(dfa.initial, 1)]) == n  # one cube per first true bit
+
+
+def test_dense_table_above_its_limit_names_the_limit():
+    n = MAX_TABLE_PROPOSITIONS + 1
+    dfa = translate(" & ".join(f"F p{i}" for i in range(3)) + " & G !(" +
+                    " | ".join(f"q{i}" for i in range(n - 3)) + ")")
+    with pytest.raises(AutomatonUsageError) as info:
+        dfa.table
+    assert info.value.value == n
+    assert f"the dense table of this automaton would have 2^{n} columns x {dfa.num_states} " \
+           f"states = {dfa.num_states << n} entries, above the limit of " \
+           f"2^{MAX_TABLE_PROPOSITIONS} columns (MAX_TABLE_PROPOSITIONS) and " \
+           f"{MAX_TABLE_ENTRIES} entries (MAX_TABLE_ENTRIES); step with dfa.step_mask(q, mask)" \
+           in str(info.value)
+    with pytest.raises(AutomatonUsageError, match=r"read the transitions with dfa\.guards\(\)"):
+        dfa.edges()
+    # Stepping, levels and the renderings do not need it.
+    trace = [{"p0"}, {"p1"}, {"p2"}]
+    assert dfa.accepts(trace) and not dfa.accepts(trace + [{"q5"}])
+    assert "state 0: initial" in dfa.to_text() and "--END--" in dfa.to_hoa()
 
 
 def test_timeout_is_a_limit_error():

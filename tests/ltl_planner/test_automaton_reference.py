@@ -55,8 +55,8 @@ def test_weak_and_strong_next_map_to_ltlf2dfa_wx_and_x():
 
 
 def mona_eq5() -> MonaDfa:
-    num_states, table, accepting = _parse_mona_output(MONA_EQ5_OUTPUT, 3)
-    return MonaDfa(num_states, table, accepting, 0.0, 0.0)
+    num_states, table, accepting, cubes = _parse_mona_output(MONA_EQ5_OUTPUT, 3)
+    return MonaDfa(num_states, table, accepting, 0.0, 0.0, cubes)
 
 
 def test_mona_output_is_read_into_a_dense_table_over_our_bits():
