@@ -4,7 +4,7 @@ the acceptance benchmark of issue 12 — whole tasks walked through the real gra
 Each run is ``ltl_launch --env E --task T --record BAG --until-done --timeout S`` (a subprocess of
 the virtual environment's bin folder, one at a time); its bag is then read offline (ltl_report's
 functions, no ROS graph). Per run it prints: the launcher's outcome line, steps walked (controller
-touchdowns) of the plan's, fell, the live task monitor's verdict, simulation time, wall time,
+touchdowns) of the robot steps the controller was given, fell, the live task monitor's verdict, simulation time, wall time,
 safe-command ticks, missed lockstep commands, and the closest thigh/shank–terrain distance
 (PyBullet, /sim/diagnostics). A plan the planner does not find (infeasible, failed) is a run that
 ends with ``PLANNER ...`` and 0 steps: it is reported, not skipped. Tasks are names in
@@ -17,6 +17,7 @@ import argparse
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -29,6 +30,8 @@ from ltl_locomotion.ros_domain import lease_free_domain
 
 DEFAULT_TASKS = ("env1:phi1", "env1:phi2", "env2:phi1", "env3:phi1")
 OUTCOME_PREFIX = "ltl_launch: "
+# controller_node's log line when it takes a plan: the robot steps it will walk (robot-paced: ~2 per planner step).
+ROBOT_STEPS_LINE = re.compile(r"\[controller_node\]: plan for .*: (\d+) steps")
 # Wall seconds a run may take beyond the planner's wait, per simulated second (RTF >= 0.1).
 WALL_PER_SIM_S = 10.0
 
@@ -48,7 +51,8 @@ class BenchRun:
     exit_code: int
     plan_status: str
     steps_walked: int
-    steps_planned: int
+    robot_steps_planned: int
+    planner_steps: int
     fell: bool
     fall_detail: str
     verdict: str
@@ -104,6 +108,11 @@ def launcher_command(bin_dir: Path, environment: str, formula: str, bag: Path, t
             "--until-done", "--timeout", f"{timeout_sim_s:g}", *extra]
 
 
+def _robot_steps_planned(log_text: str) -> int:
+    match = ROBOT_STEPS_LINE.search(log_text)
+    return int(match.group(1)) if match else 0
+
+
 def _outcome_line(log_text: str) -> str:
     lines = [line[len(OUTCOME_PREFIX):] for line in log_text.splitlines() if line.startswith(OUTCOME_PREFIX)]
     return lines[-1].strip() if lines else ""
@@ -143,7 +152,8 @@ def run_once(bin_dir: Path, environment: str, task: str, formula: str, run: int,
     finally:
         lease.release()
     wall_s = time.perf_counter() - start
-    outcome = _outcome_line(log.read_text(encoding="utf-8", errors="replace"))
+    log_text = log.read_text(encoding="utf-8", errors="replace")
+    outcome = _outcome_line(log_text)
     if not outcome:
         outcome = f"no outcome line (exit {exit_code}{', stopped after ' + format(wall_limit_s, 'g') + ' s wall' if exit_code == 130 else ''}); see {log}"
     summary, evidence = {}, {}
@@ -159,7 +169,8 @@ def run_once(bin_dir: Path, environment: str, task: str, formula: str, run: int,
         environment=environment, task=task, run=run, outcome=outcome, exit_code=int(exit_code),
         plan_status=str(summary.get("plan_status", "")),
         steps_walked=int(summary.get("steps_walked", 0)),
-        steps_planned=int(summary.get("steps_planned", 0)),
+        robot_steps_planned=_robot_steps_planned(log_text),
+        planner_steps=int(summary.get("steps_planned", 0)),
         fell=bool(summary.get("fell", False)), fall_detail=str(summary.get("fall_detail", "")),
         verdict=str(summary.get("monitor_verdict_live", "")) or "none",
         sim_time_s=float(summary.get("sim_time_s", 0.0)), wall_time_s=wall_s,
@@ -183,7 +194,7 @@ HEADER = (f"{'env':5} {'task':5} {'run':>3} {'steps':>9} {'fell':5} {'verdict':9
 
 def format_row(run: BenchRun) -> str:
     """One table line of ``run`` (distances in mm; '-' where not measured or no leg within 0.1 m)."""
-    return (f"{run.environment:5} {run.task:5} {run.run:>3} {f'{run.steps_walked}/{run.steps_planned}':>9} "
+    return (f"{run.environment:5} {run.task:5} {run.run:>3} {f'{run.steps_walked}/{run.robot_steps_planned}':>9} "
             f"{str(run.fell).lower():5} {run.verdict:9} {run.sim_time_s:6.2f} {run.wall_time_s:6.0f} "
             f"{run.safe_command_ticks:5d} {run.missed_commands:6d} {_mm(run.min_leg_terrain_distance_m):>6} "
             f"{_mm(run.min_swing_clearance_m):>8} {_mm(run.min_landed_edge_distance_m):>7} "
