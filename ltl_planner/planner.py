@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ltl_planner.config_files import resolve
+from ltl_planner.environment.footholds import Contact, FootholdModel, start_admissible
 from ltl_planner.exceptions import PlannerUsageError, UnknownPropositionError
 from ltl_planner.primitives.library import PrimitiveLibrary
 from ltl_planner.primitives.primitive import to_world
@@ -26,6 +27,11 @@ from ltl_planner.search.turn_bound import TurnBound
 HEURISTICS = ("none", "nearest", "levelset_euclidean", "product", "levelset_distance", "levelset")
 # "compiled": search/_astar_core.c; "python": astar.py + successors.py. Same expansions, same plans.
 ENGINES = ("compiled", "python")
+# Duplicate detection with the robot's footholds: their admissible set is a few centimetres wide at
+# stairs (footholds.py), so which state of a cell is expanded first decides feasibility more often
+# than with the paper's contact point; 0.2 m cells find env1 phi1/phi2 and env2 phi1, 0.25 m do not
+# (docs/planner.md).
+ROBOT_LATTICE = Lattice(position_m=0.2)
 # Eq. (18): R = diag(3.33, 0) on u = (delta psi, l), G = 0 on v.
 R_MATRIX = np.diag([3.33, 0.0])
 G_MATRIX = np.zeros((3, 3))
@@ -115,8 +121,11 @@ def _translate(formula):
 
 
 def build_problem(env, formula, scenario="scn1", sample_period_s: float = 0.02,
-                  heuristic_cell_m: float = 0.2) -> PlanningProblem:
-    """Translate the task, load the rules and precompute the heuristic grid (timed)."""
+                  heuristic_cell_m: float = 0.2, footholds: FootholdModel = None) -> PlanningProblem:
+    """Translate the task, load the rules and precompute the heuristic grid (timed).
+
+    ``footholds``: the robot's FootholdModel (successors check both feet, footholds.py); None: the
+    paper's contact-point check (Table I)."""
     started = time.perf_counter()
     if isinstance(env, (str,)) or hasattr(env, "__fspath__"):
         from ltl_planner.environment import Environment
@@ -132,7 +141,7 @@ def build_problem(env, formula, scenario="scn1", sample_period_s: float = 0.02,
     rules.check_actions(env.terrain.action_names | {"st", "ll", "gd", "ul"})
     library = PrimitiveLibrary(sample_period_s)
     runner = AutomatonRunner(dfa)
-    generator = SuccessorGenerator(env, rules, library, runner, dfa.propositions, R_MATRIX, G_MATRIX)
+    generator = SuccessorGenerator(env, rules, library, runner, dfa.propositions, R_MATRIX, G_MATRIX, footholds)
     # Largest distance between two CoM samples: fastest apex/switch speed times dt (orbits peak at zeta).
     vmax = _max_speed(env)
     grid = GridHeuristic(env, dfa, runner.table, heuristic_cell_m, vmax * sample_period_s)
@@ -159,7 +168,7 @@ def _max_speed(env) -> float:
 def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: float = 30.0,
          should_stop=None, max_expansions=None, duplicate_detection: bool = True,
          lattice: Lattice = None, sample_period_s: float = 0.02, heuristic_cell_m: float = 0.2,
-         problem: PlanningProblem = None, engine: str = "compiled") -> PlanResult:
+         problem: PlanningProblem = None, engine: str = "compiled", footholds: FootholdModel = None) -> PlanResult:
     """Plan footsteps and a CoM trajectory that satisfy the LTL ``formula`` (Problem 1, eq. 4).
 
     Args:
@@ -171,12 +180,17 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
         should_stop: optional callable polled during the search; True cancels (status "cancelled").
         max_expansions: node budget; status "timeout" with a budget reason when exhausted.
         duplicate_detection: prune states that share a lattice cell (search/lattice.py).
-        lattice: cell sizes of the duplicate detection.
+        lattice: cell sizes of the duplicate detection (default Lattice(), 0.25 m / 0.3 rad; with
+            ``footholds`` ROBOT_LATTICE, 0.2 m / 0.3 rad).
         sample_period_s: Delta t of Alg. 1 line 5 [s].
         heuristic_cell_m: grid cell of the heuristics and of the feasibility pre-check [m].
         problem: a PlanningProblem from build_problem() to reuse (its build time is then not counted).
         engine: "compiled" (default; search/_astar_core.c, built by `make setup`) or "python" (the
             reference engine, astar.py). Both expand the same nodes and return the same plan.
+        footholds: the robot's FootholdModel (ltl_planner.environment.footholds): every successor's
+            left and right footholds, lateral separation and swing paths are checked (docs/planner.md);
+            None (default) keeps the paper's contact-point check, as Table I. Ignored with ``problem``
+            (the problem's own model is used).
 
     Raises:
         UnknownPropositionError: the formula names a proposition the environment lacks.
@@ -193,7 +207,7 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
         load_core()  # a missing build is an error before any work, with the fix in its message
     started = time.perf_counter()
     if problem is None:
-        problem = build_problem(env, formula, scenario, sample_period_s, heuristic_cell_m)
+        problem = build_problem(env, formula, scenario, sample_period_s, heuristic_cell_m, footholds)
     env, dfa, runner, grid = problem.env, problem.dfa, problem.runner, problem.grid
     text = formula if isinstance(formula, str) else getattr(dfa, "formula", "")
     scenario_name = problem.rules.name
@@ -201,14 +215,20 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
                         sample_period_s=problem.sample_period_s, dfa=dfa,
                         heuristic_time_s=problem.build_time_s)
     start = _start_node(env, runner, problem.generator)
+    model = problem.generator.footholds
+    start_feet = None if model is None or start is None else start_admissible(
+        env, Contact(start.x, start.y, start.z, start.heading), model)
     if start is None:
         result.reason = "the start position's labels already drive the automaton into a sink state"
+    elif start_feet is not None and not start_feet.ok:
+        result.reason = f"the start's feet are not admissible: {start_feet.reason}"
     elif not grid.reachable(start.q, start.x, start.y):
         result.reason = _infeasibility_reason(env, dfa)
     else:
         turn = problem.turn if heuristic in _WITH_TURN else None
         remaining = None if timeout_s is None else max(timeout_s - (time.perf_counter() - started), 0.0)
-        lattice = (lattice or Lattice()) if duplicate_detection else None
+        default_lattice = Lattice() if model is None else ROBOT_LATTICE
+        lattice = (lattice or default_lattice) if duplicate_detection else None
         if engine == "compiled":
             from ltl_planner.search.compiled import CompiledSearch
 

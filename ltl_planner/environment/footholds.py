@@ -112,7 +112,8 @@ class FootholdModel:
 
 DEFAULT_FOOTHOLD_MODEL = FootholdModel()
 
-_FIELD_HELP = {
+# Per field: (expected, minimum, maximum, hint) of its config value (files and ROS parameters).
+FOOTHOLD_FIELD_RULES = {
     "step_width_m": ("a number of metres in (0, 1]", 1e-3, 1.0, "the robot's hips are 0.2 m apart"),
     "foot_radius_m": ("a number of metres in [0, 0.2]", 0.0, 0.2, "the URDF's foot sphere is 0.01 m"),
     "level_margin_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.07"),
@@ -141,7 +142,7 @@ def foothold_model_from_mapping(mapping, path="<mapping>", key: str = "footholds
         if name not in names:
             raise FootholdConfigError(path, f"{key}.{name}", f"one of {', '.join(names)}", name,
                                       "remove or rename the key (see ltl_planner/environment/footholds.py)")
-        expected, lo, hi, hint = _FIELD_HELP[name]
+        expected, lo, hi, hint = FOOTHOLD_FIELD_RULES[name]
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= float(value) <= hi:
             raise FootholdConfigError(path, f"{key}.{name}", expected, value, f"set a number: {hint}")
         values[name] = float(value)
@@ -221,6 +222,7 @@ class FootholdMap:
 
     def __init__(self, env, model: FootholdModel):
         self.env, self.model = env, model
+        self.drop_edge_m = model.drop_edge_distance_m
         terrain = env.terrain
         self.ramps = list(terrain.ramps)
         self.pieces = []  # (x0, y0, x1, y1, height, ramp index or -1), highest precedence first
@@ -345,42 +347,41 @@ def _xy(x: float, y: float) -> str:
     return f"({x:.3f}, {y:.3f})"
 
 
-def foothold_admissible(env, foothold_in_world_xy, level_height_m: float,
-                        model: FootholdModel = DEFAULT_FOOTHOLD_MODEL, line_point_xy=None) -> FootholdCheck:
-    """Whether a foot may stand at ``foothold_in_world_xy`` on the level ``level_height_m`` (rules in the module docstring).
+def _foothold_violation(fm: FootholdMap, x: float, y: float, level_height_m: float, line_x: float, line_y: float):
+    """None when a foot may stand at (x, y) on ``level_height_m``, else (rule, distance, required, detail).
 
-    ``line_point_xy``: the contact's line point, only for the slope allowance of off_level on ramps
-    (default: the foothold itself, i.e. no allowance).
+    The search's fast path (no message is formatted); _astar_core.c (foothold_ok) repeats it.
     """
-    fm = foothold_map(env, model)
-    x, y = float(foothold_in_world_xy[0]), float(foothold_in_world_xy[1])
-    where = _xy(x, y)
+    model = fm.model
     x0, y0, x1, y1 = fm.bounds
-    edge = min(x - x0, x1 - x, y - y0, y1 - y)
-    need = model.drop_edge_distance_m
-    if not edge >= need:
-        return _fail("world_edge", edge, need, f"foothold {where} is {edge:.3f} m from the world's edge; the rule "
-                     f"world_edge needs >= {need:.3f} m (foot radius + level margin): plan away from it or enlarge 'world'")
+    edge = x - x0
+    for d in (x1 - x, y - y0, y1 - y):
+        if d < edge:
+            edge = d
+    need = fm.drop_edge_m
+    if edge < need:
+        return ("world_edge", edge, need, None)
+    clearance = model.obstacle_clearance_m
     for k, (ox0, oy0, ox1, oy1) in enumerate(fm.obstacles):
+        if x < ox0 - clearance or x > ox1 + clearance or y < oy0 - clearance or y > oy1 + clearance:
+            continue  # farther than the clearance along one axis
         d = _point_box_distance(x, y, ox0, oy0, ox1, oy1)
-        if d < model.obstacle_clearance_m:
-            name = env.obstacles[k].name
-            return _fail("obstacle", d, model.obstacle_clearance_m, f"foothold {where} is {d:.3f} m from obstacle "
-                         f"'{name}'; the rule obstacle needs >= {model.obstacle_clearance_m:.3f} m (foot and shank "
-                         "clearance): keep the feet away from it or move the obstacle")
+        if d < clearance:
+            return ("obstacle", d, clearance, k)
     height, ramp = fm.surface_at(x, y)
     allowance = HEIGHT_TOLERANCE_M
-    if ramp >= 0 and line_point_xy is not None:
-        allowance += MAX_FOOT_SLOPE * math.hypot(x - float(line_point_xy[0]), y - float(line_point_xy[1]))
+    if ramp >= 0:
+        dx, dy = x - line_x, y - line_y
+        allowance = HEIGHT_TOLERANCE_M + MAX_FOOT_SLOPE * math.sqrt(dx * dx + dy * dy)
     if abs(height - level_height_m) > allowance:
-        return _fail("off_level", abs(height - level_height_m), allowance, f"foothold {where} stands on terrain at "
-                     f"{height:.3f} m, not on its contact's level {level_height_m:.3f} m; the rule off_level needs both "
-                     "feet on the contact's level: move the contact away from the level's edge or widen the level")
+        return ("off_level", abs(height - level_height_m), allowance, height)
     bucket = fm.bucket_of(x, y)
     if fm.bucket_uniform[bucket]:
-        return OK
+        return None
+    base, per = model.step_down_base_m, model.step_down_per_drop
+    cells = fm.cells
     for k in fm.bucket_cells[bucket]:
-        cx0, cy0, cx1, cy1, ch, cramp = fm.cells[k]
+        cx0, cy0, cx1, cy1, ch, cramp = cells[k]
         if ramp >= 0 and cramp == ramp:
             continue  # one continuous surface
         d = _point_box_distance(x, y, cx0, cy0, cx1, cy1)
@@ -391,17 +392,51 @@ def foothold_admissible(env, foothold_in_world_xy, level_height_m: float,
         dh = ch - height
         if dh < -HEIGHT_TOLERANCE_M:
             if d < need:
-                return _fail("level_edge", d, need, f"foothold {where} is {d:.3f} m from the edge of its level "
-                             f"(a drop of {-dh:.3f} m); the rule level_edge needs >= {need:.3f} m (foot radius + level "
-                             "margin): place the contact further inside the level or widen it")
+                return ("level_edge", d, need, -dh)
         elif dh > HEIGHT_TOLERANCE_M:
-            required = model.edge_distance_m(dh)
+            required = base + per * dh
+            if required < need:
+                required = need
             if d < required:
-                return _fail("edge_distance", d, required, f"foothold {where} is {d:.3f} m from the edge of terrain "
-                             f"{dh:.3f} m higher; the rule edge_distance needs >= {required:.3f} m "
-                             f"({model.step_down_base_m:g} + {model.step_down_per_drop:g} x {dh:.3f}, the shank's room): "
-                             "land further from that riser or give the stairs longer treads or a landing")
-    return OK
+                return ("edge_distance", d, required, dh)
+    return None
+
+
+def foothold_admissible(env, foothold_in_world_xy, level_height_m: float,
+                        model: FootholdModel = DEFAULT_FOOTHOLD_MODEL, line_point_xy=None) -> FootholdCheck:
+    """Whether a foot may stand at ``foothold_in_world_xy`` on the level ``level_height_m`` (rules in the module docstring).
+
+    ``line_point_xy``: the contact's line point, for the slope allowance of off_level on a ramp
+    (default: the foothold itself, no allowance).
+    """
+    fm = foothold_map(env, model)
+    x, y = float(foothold_in_world_xy[0]), float(foothold_in_world_xy[1])
+    lx, ly = (x, y) if line_point_xy is None else (float(line_point_xy[0]), float(line_point_xy[1]))
+    found = _foothold_violation(fm, x, y, float(level_height_m), lx, ly)
+    if found is None:
+        return OK
+    rule, d, need, detail = found
+    where = _xy(x, y)
+    if rule == "world_edge":
+        text = (f"foothold {where} is {d:.3f} m from the world's edge; the rule world_edge needs >= {need:.3f} m "
+                "(foot radius + level margin): plan away from it or enlarge 'world'")
+    elif rule == "obstacle":
+        text = (f"foothold {where} is {d:.3f} m from obstacle '{env.obstacles[detail].name}'; the rule obstacle needs "
+                f">= {need:.3f} m (foot and shank clearance): keep the feet away from it or move the obstacle")
+    elif rule == "off_level":
+        text = (f"foothold {where} stands on terrain at {detail:.3f} m, not on its contact's level "
+                f"{float(level_height_m):.3f} m; the rule off_level needs both feet on the contact's level: move the "
+                "contact away from the level's edge or widen the level")
+    elif rule == "level_edge":
+        text = (f"foothold {where} is {d:.3f} m from the edge of its level (a drop of {detail:.3f} m); the rule "
+                f"level_edge needs >= {need:.3f} m (foot radius + level margin): place the contact further inside "
+                "the level or widen it")
+    else:
+        text = (f"foothold {where} is {d:.3f} m from the edge of terrain {detail:.3f} m higher; the rule "
+                f"edge_distance needs >= {need:.3f} m ({model.step_down_base_m:g} + {model.step_down_per_drop:g} x "
+                f"{detail:.3f}, the shank's room): land further from that riser or give the stairs longer treads or "
+                "a landing")
+    return _fail(rule, d, need, text)
 
 
 def lateral_separation_check(stance_in_world_xy, landing_in_world_xy, landing_heading_rad: float, landing_side,
@@ -512,6 +547,7 @@ def _foot(c: Contact, side: int, half: float) -> tuple:
     return (c.x - side * half * math.sin(c.heading), c.y + side * half * math.cos(c.heading))
 
 
+
 def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: Contact,
                     model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
     """Every rule for the robot footholds of the planner step from_contact -> to_contact (Alg. 1 line 8 for feet).
@@ -545,6 +581,53 @@ def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: C
             if not check.ok:
                 return check
     return OK
+
+
+def step_ok(fm: FootholdMap, previous: Contact, a: Contact, b: Contact) -> bool:
+    """step_admissible(env, previous, a, b, model).ok without messages, for the search (fm = foothold_map(env, model)).
+
+    Same rules and arithmetic; _astar_core.c (step_ok) repeats these operations in this order.
+    """
+    model = fm.model
+    half = model.half_width_m
+    if abs(a.z - b.z) > HEIGHT_TOLERANCE_M:
+        contacts = (b,)
+    else:
+        contacts = (Contact(a.x + 0.5 * (b.x - a.x), a.y + 0.5 * (b.y - a.y), a.z + 0.5 * (b.z - a.z),
+                            a.heading + 0.5 * (b.heading - a.heading)), b)
+    # Feet of each contact: (left x, left y, right x, right y), one sin and cos per contact.
+    feet = []
+    for c in (previous if previous is not None else a, a, *contacts):
+        sn, cs = math.sin(c.heading), math.cos(c.heading)
+        feet.append((c.x - half * sn, c.y + half * cs, c.x - -1 * half * sn, c.y + -1 * half * cs, sn, cs))
+    for i, c in enumerate(contacts):
+        f = feet[2 + i]
+        if _foothold_violation(fm, f[0], f[1], c.z, c.x, c.y) is not None:
+            return False
+        if _foothold_violation(fm, f[2], f[3], c.z, c.x, c.y) is not None:
+            return False
+    lateral_min = model.lateral_separation_min_m
+    for i in range(len(contacts)):
+        stance, land = feet[1 + i], feet[2 + i]
+        sn, cs = land[4], land[5]
+        # Left lands beside the right stance foot, then right beside the left one (both assignments).
+        if 1 * (cs * (land[1] - stance[3]) - sn * (land[0] - stance[2])) < lateral_min:
+            return False
+        if -1 * (cs * (land[3] - stance[1]) - sn * (land[2] - stance[0])) < lateral_min:
+            return False
+    clearance = model.obstacle_clearance_m
+    if fm.obstacles:
+        for i in range(2, len(feet)):
+            p, q = feet[i - 2], feet[i]
+            for ox0, oy0, ox1, oy1 in fm.obstacles:
+                lo_x, hi_x, lo_y, hi_y = ox0 - clearance, ox1 + clearance, oy0 - clearance, oy1 + clearance
+                for ax, ay, bx, by in ((p[0], p[1], q[0], q[1]), (p[2], p[3], q[2], q[3])):
+                    if ((ax < lo_x and bx < lo_x) or (ax > hi_x and bx > hi_x) or (ay < lo_y and by < lo_y)
+                            or (ay > hi_y and by > hi_y)):
+                        continue  # farther than the clearance along one axis
+                    if segment_box_distance(ax, ay, bx, by, ox0, oy0, ox1, oy1) < clearance:
+                        return False
+    return True
 
 
 def start_admissible(env, start: Contact, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:

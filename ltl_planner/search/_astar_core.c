@@ -153,6 +153,17 @@ typedef struct {
     const double *slopes;          /* 6 per stairs then ramp: x0 y0 x1 y1 approach action */
     double bounds[4], clearance, edge_margin, max_foot_slope;
     const double *raw_obstacles;   /* 4 per obstacle, not inflated */
+    /* robot footholds (ltl_planner/environment/footholds.py step_ok); fh_enabled 0: the paper's check */
+    int fh_enabled;
+    double fh_half, fh_drop, fh_base, fh_per, fh_lat, fh_clear, fh_bucket, fh_tol, fh_slope;
+    int fh_npieces;
+    const double *fh_pieces;       /* 6 per piece, highest precedence first: x0 y0 x1 y1 height ramp(-1) */
+    const double *fh_ramps;        /* 7 per ramp: start_x start_y ux uy start_height end_height length */
+    const double *fh_cells;        /* 6 per cell: x0 y0 x1 y1 height ramp(-1) */
+    const int64_t *fh_bucket_start; /* nx * ny + 1 into fh_bucket_cells */
+    const int64_t *fh_bucket_cells;
+    const int64_t *fh_bucket_uniform;
+    int64_t fh_nx, fh_ny;
     /* lattice */
     int lattice;
     double inv_p, inv_h;
@@ -521,6 +532,209 @@ static int64_t actions_at(const Search *s, double x, double y) {
     return mask;
 }
 
+/* ------------------------------------------------------------------------------------------ */
+/* Robot footholds: footholds.py _foothold_violation / step_ok, the same operations in the same order */
+
+typedef struct {
+    double x, y, z, heading;
+} Contact;
+
+static double point_box_distance(double x, double y, double x0, double y0, double x1, double y1) {
+    double dx = x0 - x;
+    if (x - x1 > dx) dx = x - x1;
+    if (dx < 0.0) dx = 0.0;
+    double dy = y0 - y;
+    if (y - y1 > dy) dy = y - y1;
+    if (dy < 0.0) dy = 0.0;
+    return sqrt(dx * dx + dy * dy);
+}
+
+static double fh_ramp_height(const Search *s, int64_t index, double x, double y) {
+    const double *r = s->fh_ramps + 7 * index;
+    double along = (x - r[0]) * r[2] + (y - r[1]) * r[3];
+    return r[4] + (r[5] - r[4]) * along / r[6];
+}
+
+static double fh_surface(const Search *s, double x, double y, int64_t *ramp) {
+    for (int k = 0; k < s->fh_npieces; k++) {
+        const double *p = s->fh_pieces + 6 * k;
+        if (p[0] <= x && x <= p[2] && p[1] <= y && y <= p[3]) {
+            *ramp = (int64_t)p[5];
+            return *ramp < 0 ? p[4] : fh_ramp_height(s, *ramp, x, y);
+        }
+    }
+    *ramp = -1;
+    return s->ground_height;
+}
+
+/* 1 when a foot may stand at (x, y) on level z (contact line point lx, ly). */
+static int foothold_ok(const Search *s, double x, double y, double z, double lx, double ly) {
+    const double *b = s->bounds;
+    double edge = x - b[0];
+    double others[3] = {b[2] - x, y - b[1], b[3] - y};
+    for (int k = 0; k < 3; k++)
+        if (others[k] < edge) edge = others[k];
+    double need = s->fh_drop;
+    if (edge < need) return 0;
+    double clear = s->fh_clear;
+    for (int k = 0; k < s->nobs; k++) {
+        const double *o = s->raw_obstacles + 4 * k;
+        if (x < o[0] - clear || x > o[2] + clear || y < o[1] - clear || y > o[3] + clear) continue;
+        if (point_box_distance(x, y, o[0], o[1], o[2], o[3]) < clear) return 0;
+    }
+    int64_t ramp;
+    double height = fh_surface(s, x, y, &ramp);
+    double allowance = s->fh_tol;
+    if (ramp >= 0) {
+        double dx = x - lx, dy = y - ly;
+        allowance = s->fh_tol + s->fh_slope * sqrt(dx * dx + dy * dy);
+    }
+    if (fabs(height - z) > allowance) return 0;
+    int64_t i = (int64_t)((x - b[0]) / s->fh_bucket);
+    int64_t j = (int64_t)((y - b[1]) / s->fh_bucket);
+    i = i < 0 ? 0 : (i > s->fh_nx - 1 ? s->fh_nx - 1 : i);
+    j = j < 0 ? 0 : (j > s->fh_ny - 1 ? s->fh_ny - 1 : j);
+    int64_t bucket = i * s->fh_ny + j;
+    if (s->fh_bucket_uniform[bucket]) return 1;
+    for (int64_t e = s->fh_bucket_start[bucket]; e < s->fh_bucket_start[bucket + 1]; e++) {
+        const double *c = s->fh_cells + 6 * s->fh_bucket_cells[e];
+        int64_t cramp = (int64_t)c[5];
+        if (ramp >= 0 && cramp == ramp) continue;
+        double d = point_box_distance(x, y, c[0], c[1], c[2], c[3]);
+        double ch = c[4];
+        if (cramp >= 0) {
+            double nx = x < c[0] ? c[0] : (x > c[2] ? c[2] : x);
+            double ny = y < c[1] ? c[1] : (y > c[3] ? c[3] : y);
+            ch = fh_ramp_height(s, cramp, nx, ny);
+        }
+        double dh = ch - height;
+        if (dh < -s->fh_tol) {
+            if (d < need) return 0;
+        } else if (dh > s->fh_tol) {
+            double required = s->fh_base + s->fh_per * dh;
+            if (required < need) required = need;
+            if (d < required) return 0;
+        }
+    }
+    return 1;
+}
+
+static int segment_hits_box(double ax, double ay, double bx, double by, double x0, double y0, double x1, double y1) {
+    double t_lo = 0.0, t_hi = 1.0;
+    double origin[2] = {ax, ay}, direction[2] = {bx - ax, by - ay}, lo[2] = {x0, y0}, hi[2] = {x1, y1};
+    for (int a = 0; a < 2; a++) {
+        if (direction[a] == 0.0) {
+            if (origin[a] < lo[a] || origin[a] > hi[a]) return 0;
+            continue;
+        }
+        double ta = (lo[a] - origin[a]) / direction[a], tb = (hi[a] - origin[a]) / direction[a];
+        if (ta > tb) {
+            double t = ta;
+            ta = tb;
+            tb = t;
+        }
+        if (ta > t_lo) t_lo = ta;
+        if (tb < t_hi) t_hi = tb;
+        if (t_lo > t_hi) return 0;
+    }
+    return 1;
+}
+
+static double point_segment_distance(double px, double py, double ax, double ay, double bx, double by) {
+    double dx = bx - ax, dy = by - ay;
+    double length2 = dx * dx + dy * dy;
+    double t = 0.0;
+    if (length2 > 0.0) {
+        t = ((px - ax) * dx + (py - ay) * dy) / length2;
+        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    }
+    double ex = ax + t * dx - px, ey = ay + t * dy - py;
+    return sqrt(ex * ex + ey * ey);
+}
+
+static double segment_box_distance(double ax, double ay, double bx, double by, double x0, double y0, double x1,
+                                   double y1) {
+    if (segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1)) return 0.0;
+    double d = point_box_distance(ax, ay, x0, y0, x1, y1);
+    double e = point_box_distance(bx, by, x0, y0, x1, y1);
+    if (e < d) d = e;
+    double corners[4][2] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
+    for (int k = 0; k < 4; k++) {
+        e = point_segment_distance(corners[k][0], corners[k][1], ax, ay, bx, by);
+        if (e < d) d = e;
+    }
+    return d;
+}
+
+static Contact mid_contact(Contact a, Contact b) {
+    Contact m = {a.x + 0.5 * (b.x - a.x), a.y + 0.5 * (b.y - a.y), a.z + 0.5 * (b.z - a.z),
+                 a.heading + 0.5 * (b.heading - a.heading)};
+    return m;
+}
+
+/* footholds.previous_contact: the robot contact before `here` given the planner contact before it. */
+static Contact previous_contact(const Search *s, Contact before, Contact here) {
+    if (fabs(before.z - here.z) > s->fh_tol) return before;
+    return mid_contact(before, here);
+}
+
+/* footholds.step_ok; has_previous 0 at the plan's start. */
+static int step_ok(const Search *s, int has_previous, Contact previous, Contact a, Contact b) {
+    double half = s->fh_half;
+    Contact contacts[2];
+    int n;
+    if (fabs(a.z - b.z) > s->fh_tol) {
+        contacts[0] = b;
+        n = 1;
+    } else {
+        contacts[0] = mid_contact(a, b);
+        contacts[1] = b;
+        n = 2;
+    }
+    Contact line[4];
+    line[0] = has_previous ? previous : a;
+    line[1] = a;
+    for (int i = 0; i < n; i++) line[2 + i] = contacts[i];
+    double feet[4][6]; /* left x, left y, right x, right y, sin, cos */
+    for (int i = 0; i < n + 2; i++) {
+        double sn = sin(line[i].heading), cs = cos(line[i].heading);
+        feet[i][0] = line[i].x - half * sn;
+        feet[i][1] = line[i].y + half * cs;
+        feet[i][2] = line[i].x - (-half) * sn;
+        feet[i][3] = line[i].y + (-half) * cs;
+        feet[i][4] = sn;
+        feet[i][5] = cs;
+    }
+    for (int i = 0; i < n; i++) {
+        const double *f = feet[2 + i];
+        const Contact *c = &contacts[i];
+        if (!foothold_ok(s, f[0], f[1], c->z, c->x, c->y)) return 0;
+        if (!foothold_ok(s, f[2], f[3], c->z, c->x, c->y)) return 0;
+    }
+    for (int i = 0; i < n; i++) {
+        const double *st = feet[1 + i], *ld = feet[2 + i];
+        double sn = ld[4], cs = ld[5];
+        if (cs * (ld[1] - st[3]) - sn * (ld[0] - st[2]) < s->fh_lat) return 0;
+        if (-(cs * (ld[3] - st[1]) - sn * (ld[2] - st[0])) < s->fh_lat) return 0;
+    }
+    for (int i = 2; i < n + 2; i++) {
+        const double *p = feet[i - 2], *q = feet[i];
+        for (int k = 0; k < s->nobs; k++) {
+            const double *o = s->raw_obstacles + 4 * k;
+            double clear = s->fh_clear;
+            double lo_x = o[0] - clear, hi_x = o[2] + clear, lo_y = o[1] - clear, hi_y = o[3] + clear;
+            for (int side = 0; side < 2; side++) {
+                double ax = p[2 * side], ay = p[2 * side + 1], bx = q[2 * side], by = q[2 * side + 1];
+                if ((ax < lo_x && bx < lo_x) || (ax > hi_x && bx > hi_x) || (ay < lo_y && by < lo_y) ||
+                    (ay > hi_y && by > hi_y))
+                    continue;
+                if (segment_box_distance(ax, ay, bx, by, o[0], o[1], o[2], o[3]) < clear) return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 static int load_template(Search *s, double v0, double z0, int64_t action, double x, double y, Template **out) {
     for (int t = 0; t < s->ntemplates; t++) {
         Template *tp = &s->templates[t];
@@ -759,13 +973,22 @@ static int expand(Search *s, int64_t parent_index, int64_t *generated, int64_t *
             }
         }
     }
+    Contact here = {node.x, node.y, node.z, node.heading}, previous = here;
+    int has_previous = 0;
+    if (s->fh_enabled && node.parent >= 0) {
+        const Node *up = &s->nodes[node.parent];
+        Contact before = {up->x, up->y, up->z, up->heading};
+        previous = previous_contact(s, before, here);
+        has_previous = 1;
+    }
     for (int gi = 0; gi < tp->ngroups; gi++) {
         if (has_bad && s->bad_group[gi]) continue;
         const double *grp = tp->group + 3 * gi;
         double length = grp[0], v1 = grp[1], z1 = grp[2];
         double nx = node.x + length * c, ny = node.y + length * sn;
         double nz;
-        if (!foot_height(s, nx, ny, &nz)) continue;
+        if (s->fh_enabled) nz = height_scalar(s, nx, ny); /* the line point is no foot (footholds.py) */
+        else if (!foot_height(s, nx, ny, &nz)) continue;
         double rise = nz - node.z;
         if (fabs(rise) > s->max_rise) continue;
         int q = node.q;
@@ -780,10 +1003,14 @@ static int expand(Search *s, int64_t parent_index, int64_t *generated, int64_t *
         }
         if (dead) continue;
         for (int64_t v = tp->var_start[gi]; v < tp->var_start[gi + 1]; v++) {
+            double heading = node.heading + tp->var_dpsi[v];
+            if (s->fh_enabled) {
+                Contact b = {nx, ny, nz, heading};
+                if (!step_ok(s, has_previous, previous, here, b)) continue;
+            }
             double cost;
             rc = step_cost(s, tp->var_id[v], rise, &cost);
             if (rc) return rc;
-            double heading = node.heading + tp->var_dpsi[v];
             double g = node.g + cost;
             int64_t entry = -1;
             if (s->lattice) {
@@ -886,18 +1113,45 @@ static void read_terrain(Search *s, PyObject *problem, const Buf *pieces, const 
     s->max_foot_slope = dict_double(problem, "max_foot_slope", err);
 }
 
+/* The foothold part of the problem dict (see _foothold_arrays in compiled.py). */
+static void read_footholds(Search *s, PyObject *problem, const Buf *fb, int *err) {
+    s->fh_enabled = (int)dict_double(problem, "foothold_enabled", err);
+    static const char *names[9] = {"foothold_half_width", "foothold_drop_edge", "foothold_base", "foothold_per_drop",
+                                   "foothold_lateral_min", "foothold_clearance", "foothold_bucket",
+                                   "foothold_tolerance", "foothold_max_slope"};
+    double *dst[9] = {&s->fh_half, &s->fh_drop, &s->fh_base, &s->fh_per, &s->fh_lat, &s->fh_clear, &s->fh_bucket,
+                      &s->fh_tol, &s->fh_slope};
+    for (int k = 0; k < 9; k++) *dst[k] = dict_double(problem, names[k], err);
+    s->fh_nx = (int64_t)dict_double(problem, "foothold_nx", err);
+    s->fh_ny = (int64_t)dict_double(problem, "foothold_ny", err);
+    s->fh_npieces = (int)(NITEMS(fb[0]) / 6);
+    s->fh_pieces = DPTR(fb[0]);
+    s->fh_ramps = DPTR(fb[1]);
+    s->fh_cells = DPTR(fb[2]);
+    s->fh_bucket_start = QPTR(fb[3]);
+    s->fh_bucket_cells = QPTR(fb[4]);
+    s->fh_bucket_uniform = QPTR(fb[5]);
+    if (!*err && s->fh_enabled && NITEMS(fb[3]) != s->fh_nx * s->fh_ny + 1) {
+        PyErr_SetString(PyExc_ValueError, "foothold_bucket_starts must have foothold_nx * foothold_ny + 1 items");
+        *err = 1;
+    }
+}
+
 enum {
     B_TABLE, B_SINK, B_ACCEPT, B_FIELD, B_TBMODE, B_TBVS, B_TBV, B_TBPS, B_TBPL, B_TBB1S, B_TBB1, B_TBAS, B_TBA,
-    B_OBS, B_REG, B_REGPS, B_POLY, B_PIECES, B_LEVELS, B_SLOPES, B_RAWOBS, B_COUNT
+    B_OBS, B_REG, B_REGPS, B_POLY, B_PIECES, B_LEVELS, B_SLOPES, B_RAWOBS, B_FHPIECES, B_FHRAMPS, B_FHCELLS,
+    B_FHBS, B_FHBC, B_FHBU, B_COUNT
 };
 
 static const char *buf_keys[B_COUNT] = {"table", "sink", "accepting", "field", "turn_mode", "turn_value_box_starts",
                                         "turn_value_boxes", "turn_pair_starts", "turn_pair_has_later",
                                         "turn_b1_starts", "turn_b1", "turn_arc_starts", "turn_arcs", "obstacles",
                                         "regions", "region_polygon_starts", "polygon_vertices", "terrain_pieces",
-                                        "levels", "slopes", "raw_obstacles"};
+                                        "levels", "slopes", "raw_obstacles", "foothold_pieces", "foothold_ramps",
+                                        "foothold_cells", "foothold_bucket_starts", "foothold_bucket_cells",
+                                        "foothold_bucket_uniform"};
 static const char *buf_fmts[B_COUNT] = {"q", "B", "B", "d", "q", "q", "d", "q", "q", "q", "d", "q", "d",
-                                        "d", "d", "q", "d", "d", "d", "d", "d"};
+                                        "d", "d", "q", "d", "d", "d", "d", "d", "d", "d", "d", "q", "q", "q"};
 
 static PyObject *py_search(PyObject *Py_UNUSED(self), PyObject *args) {
     PyObject *problem, *start, *callbacks;
@@ -960,6 +1214,7 @@ static PyObject *py_search(PyObject *Py_UNUSED(self), PyObject *args) {
         s.poly = DPTR(bufs[B_POLY]);
         s.max_rise = dict_double(problem, "max_rise", &err);
         read_terrain(&s, problem, &bufs[B_PIECES], &bufs[B_LEVELS], &bufs[B_SLOPES], &bufs[B_RAWOBS], &err);
+        read_footholds(&s, problem, &bufs[B_FHPIECES], &err);
         s.lattice = lattice;
         s.inv_p = dict_double(problem, "inv_position", &err);
         s.inv_h = dict_double(problem, "inv_heading", &err);
@@ -1152,7 +1407,49 @@ static PyObject *py_probe_terrain(PyObject *Py_UNUSED(self), PyObject *args) {
     return out;
 }
 
+/* probe_steps(problem, rows) -> [bool]: step_ok of each row (has_previous, previous x y z heading, a x y z
+ * heading, b x y z heading: 13 doubles), for tests against footholds.step_ok. */
+static PyObject *py_probe_steps(PyObject *Py_UNUSED(self), PyObject *args) {
+    PyObject *problem, *rows;
+    if (!PyArg_ParseTuple(args, "O!O", &PyDict_Type, &problem, &rows)) return NULL;
+    static const char *keys[10] = {"terrain_pieces", "levels", "slopes", "raw_obstacles", "foothold_pieces",
+                                   "foothold_ramps", "foothold_cells", "foothold_bucket_starts",
+                                   "foothold_bucket_cells", "foothold_bucket_uniform"};
+    static const char *fmts[10] = {"d", "d", "d", "d", "d", "d", "d", "q", "q", "q"};
+    Buf bufs[10], br;
+    memset(bufs, 0, sizeof bufs);
+    memset(&br, 0, sizeof br);
+    Search s;
+    memset(&s, 0, sizeof s);
+    int err = 0;
+    for (int k = 0; k < 10 && !err; k++) {
+        PyObject *v = dict_item(problem, keys[k], &err);
+        if (!err && get_buf(v, &bufs[k], fmts[k], keys[k]) < 0) err = 1;
+    }
+    if (!err && get_buf(rows, &br, "d", "rows") < 0) err = 1;
+    PyObject *out = NULL;
+    if (!err) {
+        s.nobs = (int)(NITEMS(bufs[3]) / 4);
+        read_terrain(&s, problem, &bufs[0], &bufs[1], &bufs[2], &bufs[3], &err);
+        read_footholds(&s, problem, &bufs[4], &err);
+    }
+    if (!err) {
+        Py_ssize_t n = NITEMS(br) / 13;
+        out = PyList_New(n);
+        for (Py_ssize_t i = 0; out && i < n; i++) {
+            const double *r = DPTR(br) + 13 * i;
+            Contact p = {r[1], r[2], r[3], r[4]}, a = {r[5], r[6], r[7], r[8]}, b = {r[9], r[10], r[11], r[12]};
+            PyList_SET_ITEM(out, i, PyBool_FromLong(step_ok(&s, r[0] != 0.0, p, a, b)));
+        }
+    }
+    for (int k = 0; k < 10; k++) release_buf(&bufs[k]);
+    release_buf(&br);
+    return out;
+}
+
 static PyMethodDef methods[] = {
+    {"probe_steps", py_probe_steps, METH_VARARGS,
+     "probe_steps(problem, rows) -> [bool]: the C step_ok of footholds rows (tests of the foothold port)."},
     {"search", py_search, METH_VARARGS,
      "search(problem: dict, start: tuple, callbacks: tuple, timeout_s, max_expansions, check_every)\n"
      "-> (status, expanded, generated, stored_nodes, chain). Use ltl_planner.search.compiled, not this."},

@@ -123,6 +123,50 @@ def _terrain_arrays(env) -> dict:
     }
 
 
+def _foothold_arrays(foothold_map) -> dict:
+    """The FootholdMap (footholds.py) of the search, for the C port of footholds.step_ok; disabled when None."""
+    from ltl_planner.environment import footholds  # noqa: PLC0415 (constants only)
+
+    fm = foothold_map
+    if fm is None:
+        empty_d, empty_q = np.zeros(0, dtype=float), np.zeros(1, dtype=np.int64)
+        arrays = {"foothold_pieces": empty_d, "foothold_ramps": empty_d, "foothold_cells": empty_d,
+                  "foothold_bucket_starts": empty_q, "foothold_bucket_cells": np.zeros(0, dtype=np.int64),
+                  "foothold_bucket_uniform": np.zeros(0, dtype=np.int64)}
+        numbers = dict.fromkeys(("foothold_half_width", "foothold_drop_edge", "foothold_base", "foothold_per_drop",
+                                 "foothold_lateral_min", "foothold_clearance", "foothold_bucket",
+                                 "foothold_tolerance", "foothold_max_slope", "foothold_nx", "foothold_ny"), 0.0)
+        return {"foothold_enabled": 0.0, **arrays, **numbers}
+    model = fm.model
+    starts = np.cumsum([0] + [len(cells) for cells in fm.bucket_cells]).astype(np.int64)
+    return {
+        "foothold_enabled": 1.0,
+        "foothold_pieces": np.array(fm.pieces, dtype=float).reshape(-1),
+        "foothold_ramps": np.array(fm.ramp_rows, dtype=float).reshape(-1),
+        "foothold_cells": np.array(fm.cells, dtype=float).reshape(-1),
+        "foothold_bucket_starts": starts,
+        "foothold_bucket_cells": np.array([k for cells in fm.bucket_cells for k in cells], dtype=np.int64),
+        "foothold_bucket_uniform": np.array(fm.bucket_uniform, dtype=np.int64),
+        "foothold_half_width": float(model.half_width_m), "foothold_drop_edge": float(fm.drop_edge_m),
+        "foothold_base": float(model.step_down_base_m), "foothold_per_drop": float(model.step_down_per_drop),
+        "foothold_lateral_min": float(model.lateral_separation_min_m),
+        "foothold_clearance": float(model.obstacle_clearance_m), "foothold_bucket": float(footholds._BUCKET_M),
+        "foothold_tolerance": float(footholds.HEIGHT_TOLERANCE_M), "foothold_max_slope": float(footholds.MAX_FOOT_SLOPE),
+        "foothold_nx": float(fm.nx), "foothold_ny": float(fm.ny),
+    }
+
+
+def probe_steps(env, model, rows) -> list:
+    """C step_ok (footholds.step_ok's port) of rows [(previous Contact or None, a, b)]; for tests."""
+    from ltl_planner.environment.footholds import foothold_map  # noqa: PLC0415
+
+    flat = []
+    for previous, a, b in rows:
+        flat.extend([0.0 if previous is None else 1.0, *(a if previous is None else previous), *a, *b])
+    problem = {**_terrain_arrays(env), **_foothold_arrays(foothold_map(env, model))}
+    return load_core().probe_steps(problem, np.array(flat, dtype=float))
+
+
 def probe_terrain(env, xs, ys) -> list:
     """[(foot_ok, height, actions frozenset)] from the C ports of foot_placement_ok + height_scalar and
     actions_at at the points (xs, ys); for tests against the Environment."""
@@ -168,6 +212,7 @@ class CompiledSearch:
             "polygon_vertices": np.array(vertices, dtype=float).reshape(-1),
             "max_rise": float(generator.max_rise),
             **_terrain_arrays(generator.env),
+            **_foothold_arrays(generator.foothold_map),
             "inv_position": 0.0 if lattice is None else 1.0 / lattice.position_m,
             "inv_heading": 0.0 if lattice is None else 1.0 / lattice.heading_rad,
             "dims": (len(runner.table), len(runner.table[0]), grid.nx, grid.ny, bins, lattice is not None,

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 
+from ltl_planner.environment.footholds import Contact, foothold_map, previous_contact, step_ok
 from ltl_planner.environment.geometry import AxisBox
 from ltl_planner.search.action_grid import ActionGrid
 from ltl_planner.search.foot_grid import FootGrid
@@ -82,8 +83,12 @@ class AutomatonRunner:
 class SuccessorGenerator:
     """Vectorised Alg. 1 for one environment, rule set, primitive library and automaton."""
 
-    def __init__(self, env, rules, library, runner, propositions, r_matrix, g_matrix):
+    def __init__(self, env, rules, library, runner, propositions, r_matrix, g_matrix, footholds=None):
+        """``footholds``: a FootholdModel to check the robot's feet (footholds.step_ok) instead of the
+        paper's contact point (Environment.foot_placement_ok); None keeps the paper's check (Table I)."""
         self.env = env
+        self.footholds = footholds
+        self.foothold_map = None if footholds is None else foothold_map(env, footholds)
         self.rules = rules
         self.library = library
         self.runner = runner
@@ -238,7 +243,16 @@ class SuccessorGenerator:
                 masks[inside] |= bit
         children = []
         runner = self.runner
-        foot_height = self.feet.foot_height
+        fm = self.foothold_map
+        if fm is None:
+            foot_height = self.feet.foot_height
+        else:
+            # Robot feet: the line point is no foot, only the level of its contact (footholds.py).
+            foot_height = self.env.terrain.height_scalar
+            here = Contact(node.x, node.y, node.z, node.heading)
+            parent = node.parent
+            previous = None if parent is None else previous_contact(
+                Contact(parent.x, parent.y, parent.z, parent.heading), here)
         for gi, (length, v1, z1, primitive, variants) in enumerate(groups):
             if bad_group is not None and bad_group[gi]:
                 continue
@@ -265,12 +279,14 @@ class SuccessorGenerator:
             if q_end < 0:
                 continue
             for keyframe, primitive_k in variants:
+                heading = node.heading + keyframe.heading_change_rad
+                if fm is not None and not step_ok(fm, previous, here, Contact(nx, ny, nz, heading)):
+                    continue
                 cost_key = (id(primitive_k), round(rise, 9))
                 cost = self._cost_cache.get(cost_key)
                 if cost is None:
                     cost = primitive_k.step_cost(rise, self.r_matrix, self.g_matrix)
                     self._cost_cache[cost_key] = cost
-                heading = node.heading + keyframe.heading_change_rad
                 g = node.g + cost
                 key = None
                 if admit is not None:

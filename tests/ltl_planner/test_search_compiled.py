@@ -4,15 +4,17 @@ Both must expand the same nodes in the same order and return the same plan, bit 
 core repeats every floating-point operation of the Python engine in the same order.
 """
 
+import math
 import textwrap
 
 import numpy as np
 import pytest
 
 from ltl_planner.environment import Environment
+from ltl_planner.environment.footholds import Contact, FootholdModel, check_plan, foothold_map, step_admissible, step_ok
 from ltl_planner.exceptions import KeyframeRuleError, PlannerUsageError
 from ltl_planner.planner import plan
-from ltl_planner.search.compiled import probe_terrain
+from ltl_planner.search.compiled import probe_steps, probe_terrain
 from ltl_planner.search.lattice import Lattice
 from ltl_planner.tasks import load_tasks
 
@@ -175,3 +177,58 @@ def test_terrain_ports_match_the_environment(tmp_path, name):
         assert actions == env.actions_at(x, y), (x, y)
         kinds.add((foot_ok, actions))
     assert len(kinds) >= 4  # the points really cover several answers
+
+
+# --- the robot's footholds (ltl_planner/environment/footholds.py) in both engines ---------------------
+ROBOT = FootholdModel()
+
+
+@pytest.mark.parametrize("name", ["env1", "env3", "ramped"])
+def test_foothold_port_matches_the_python_model(tmp_path, name):
+    # step_ok of random steps near every terrain edge and obstacle: the C port against footholds.py.
+    env = _world(tmp_path, RAMPED, name) if name == "ramped" else Environment.from_yaml(f"config/environments/{name}.yaml")
+    fm = foothold_map(env, ROBOT)
+    rng = np.random.default_rng(3)
+    lo, hi = np.array(env.bounds.min_xy), np.array(env.bounds.max_xy)
+    rows = []
+    for x, y in rng.uniform(lo, hi, size=(4000, 2)):
+        heading = float(rng.choice([0.0, 0.3, -0.3, 1.5, -1.5, 3.0, 3.3]))
+        a = Contact(float(x), float(y), env.terrain.height_scalar(x, y), heading)
+        length = float(rng.choice([0.4, 0.5, 0.6]))
+        bx, by = a.x + length * math.cos(heading), a.y + length * math.sin(heading)
+        b = Contact(bx, by, env.terrain.height_scalar(bx, by), heading + float(rng.choice([-0.3, 0.0, 0.3])))
+        back = Contact(a.x - 0.3 * math.cos(heading), a.y - 0.3 * math.sin(heading), a.z, heading - 0.15)
+        rows.append((None if rng.random() < 0.2 else back, a, b))
+    python = [step_ok(fm, *row) for row in rows]
+    assert probe_steps(env, ROBOT, rows) == python
+    assert [step_admissible(env, *row, ROBOT).ok for row in rows[:1500]] == python[:1500]
+    assert 0.2 < sum(python) / len(python) < 0.95  # the steps really cover both answers
+
+
+@pytest.mark.parametrize("heuristic", ["levelset", "none"])
+def test_engines_agree_with_the_robot_footholds_on_a_small_world(small, heuristic):
+    compiled = plan(small, TASK, heuristic=heuristic, engine="compiled", footholds=ROBOT)
+    python = plan(small, TASK, heuristic=heuristic, engine="python", footholds=ROBOT)
+    assert compiled.status == "succeeded"
+    assert_same_plan(compiled, python)
+    paper = plan(small, TASK, heuristic=heuristic, engine="compiled")
+    assert paper.expanded_nodes != compiled.expanded_nodes  # the model really changes the search
+    assert check_plan(small, compiled.footsteps, ROBOT) == []
+
+
+def test_engines_agree_with_the_robot_footholds_on_stairs_and_ramps(tmp_path):
+    env = _world(tmp_path, RAMPED, "ramped")
+    compiled = plan(env, "F red", engine="compiled", footholds=ROBOT)
+    python = plan(env, "F red", engine="python", footholds=ROBOT)
+    assert compiled.status == "succeeded"
+    assert_same_plan(compiled, python)
+
+
+@pytest.mark.parametrize("case", [("env1", "phi1", 3000), ("env2", "phi1", 3000), ("env3", "phi2", 2000)])
+def test_engines_agree_with_the_robot_footholds_on_shipped_worlds_up_to_a_budget(case):
+    env_name, task, budget = case
+    env = Environment.from_yaml(f"config/environments/{env_name}.yaml")
+    formula = load_tasks()[task]
+    runs = [plan(env, formula, max_expansions=budget, engine=e, footholds=ROBOT) for e in ("compiled", "python")]
+    assert runs[0].expanded_nodes == budget
+    assert_same_plan(*runs)
