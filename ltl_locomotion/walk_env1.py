@@ -16,6 +16,7 @@ from ltl_locomotion.config_paths import config_directory, resolve_environment
 from ltl_locomotion.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, robot_paced_plan
 from qp_controller.lip_plan import _com_samples
 from qp_controller.plan import FEET, Footstep, WalkingPlan
+from ltl_planner.environment.footholds import FootholdModel
 from sim_bridge.terrain import terrain_from_environment
 
 FOOT_RADIUS_M = 0.01
@@ -24,11 +25,6 @@ FOOT_RADIUS_M = 0.01
 # 0.07 m to the side (measured env1: 0.10 m -> 11 steps, 0.07 m -> 14, 0.06 m -> 12).
 STEP_WIDTH_M = 0.14
 INITIAL_DOUBLE_SUPPORT_S = 0.5
-# Robot-paced env1 (robot_paced_plan_from_result): the planner's clearance is measured from its
-# CoM-line contacts, the feet sit 0.1 m beside that line and a shank is ~0.05 m thick, so the plan
-# this robot walks keeps the line 0.2 m from obstacles (env1.yaml's 0.1 m makes the right shank hit
-# the pillar). Not changed in env1.yaml: at 0.2 m φ2/scn1 becomes infeasible (measured).
-BODY_CLEARANCE_M = 0.2
 ENV1_CONTROLLER_CONFIG = ROBOT_PACED_CONTROLLER_CONFIG
 MIN_FIRST_STANCE_S = 0.45
 
@@ -97,10 +93,10 @@ def env1_scenario(
     from ltl_planner.planner import plan  # noqa: PLC0415
 
     environment = Environment.from_yaml(resolve_environment("env1"))
-    if robot_paced:
-        environment = with_body_clearance(environment)
     formula = yaml.safe_load((config_directory() / "tasks.yaml").read_text())[task]
-    result = plan(environment, formula, scenario=scenario, timeout_s=120.0)
+    # Robot-paced: the planner checks this robot's feet (ltl_planner/environment/footholds.py).
+    footholds = FootholdModel() if robot_paced else None
+    result = plan(environment, formula, scenario=scenario, timeout_s=120.0, footholds=footholds)
     if result.status != "succeeded":
         from ltl_locomotion.exceptions import LtlLocomotionError  # noqa: PLC0415
 
@@ -121,8 +117,3 @@ def robot_paced_plan_from_result(result, environment, **options) -> WalkingPlan:
     the graph's controller_node uses for ``gait: robot_paced``) of a succeeded ``PlanResult``'s
     contact path on ``environment``; ``options`` as robot_paced_plan's."""
     return robot_paced_plan(result.footsteps, FEET[result.steps[0].foot], environment.terrain.height_scalar, **options)
-
-
-def with_body_clearance(environment, clearance_m: float = BODY_CLEARANCE_M):
-    """``environment`` with the planner's obstacle clearance raised to this robot's body clearance."""
-    return environment.with_body_clearance(clearance_m)

@@ -52,6 +52,28 @@ def _scenario_exists(scenario: str) -> bool:
     return Path(scenario).is_file() or (config_directory() / "keyframe_rules" / f"{scenario}.yaml").is_file()
 
 
+def _declare_footholds(node, declare):
+    """The robot's FootholdModel from ``plan_footholds`` and the ``footholds.*`` parameters, or None.
+
+    Defaults are FootholdModel's (the one source of the numbers); a parameter file overrides a field
+    with ``footholds: {level_margin_m: 0.08}``. Each value is checked against its range at start.
+    """
+    from dataclasses import fields
+
+    from ltl_planner.environment.footholds import DEFAULT_FOOTHOLD_MODEL, FOOTHOLD_FIELD_RULES, FootholdModel
+
+    enabled = declare(node, "plan_footholds", True,
+                      "true (plan the robot's feet, ltl_planner/environment/footholds.py) or false (the "
+                      "paper's contact point, as Table I)")
+    values = {}
+    for f in fields(FootholdModel):
+        expected, lo, hi, hint = FOOTHOLD_FIELD_RULES[f.name]
+        values[f.name] = declare(node, f"footholds.{f.name}", float(getattr(DEFAULT_FOOTHOLD_MODEL, f.name)),
+                                 f"{expected}: {hint}", rule=lambda value, lo=lo, hi=hi: lo <= value <= hi,
+                                 rule_text=f"in [{lo}, {hi}]")
+    return FootholdModel(**values) if enabled else None
+
+
 class PlannerNode(Node):
     """Declares parameters, publishers and the /task subscription; hands tasks to a PlanningWorker."""
 
@@ -76,9 +98,7 @@ class PlannerNode(Node):
         self._late_margin_s = declare(self, "late_plan_margin_s", 0.02,
                                       "simulation seconds such as 0.02", rule=lambda value: value >= 0.0,
                                       rule_text=">= 0")
-        body_clearance_m = declare(self, "body_clearance_m", 0.0,
-                                   "metres such as 0.2 (0: the environment file's robot.clearance_m)",
-                                   rule=lambda value: value >= 0.0, rule_text=">= 0")
+        footholds = _declare_footholds(self, declare)
         self._max_replans = declare(self, "max_late_replans", 3, "a number of re-plans such as 3",
                                     rule=lambda value: value >= 0, rule_text=">= 0")
 
@@ -126,7 +146,7 @@ class PlannerNode(Node):
                 scenario=scenario,
                 heuristic=heuristic,
                 memory_limit_mb=memory_limit_mb,
-                body_clearance_m=float(body_clearance_m),
+                footholds=footholds,
             ),
             self._on_outcome,
         )

@@ -12,9 +12,10 @@ order. Preemption is cooperative first: a CancelJob makes the running A* stop at
 ``should_stop`` poll, so a burst of tasks costs no process churn; a worker that does not finish the
 cancelled job within ``CANCEL_GRACE_S`` is killed and its queued jobs go to the warm standby.
 
-Run as ``python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURISTIC MEMORY_LIMIT_MB [BODY_CLEARANCE_M]``.
+Run as ``python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURISTIC MEMORY_LIMIT_MB [BODY_CLEARANCE_M [FOOTHOLDS_JSON]]``.
 """
 
+import json
 import os
 import pickle
 import queue
@@ -24,7 +25,7 @@ import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 
 from ltl_planner.plan_outcome import FAILED, PREEMPTED, SUCCEEDED, PlanOutcome, with_first_foot
 
@@ -96,7 +97,10 @@ class WorkerConfig:
         heuristic: A* heuristic name.
         memory_limit_mb: address-space cap of the worker process [MiB]; 0 for none.
         body_clearance_m: plan with the environment's robot.clearance_m raised to at least this [m]
-            (Environment.with_body_clearance); 0 keeps the file's value.
+            (Environment.with_body_clearance); 0 keeps the file's value. The graph no longer sets it:
+            the robot's footholds replace it.
+        footholds: the robot's FootholdModel (ltl_planner.environment.footholds) the plans check
+            both feet with; None: the paper's contact-point check.
     """
 
     environment_path: str
@@ -104,6 +108,7 @@ class WorkerConfig:
     heuristic: str
     memory_limit_mb: int
     body_clearance_m: float = 0.0
+    footholds: object = None
 
 
 def _write_frame(stream, payload: object) -> None:
@@ -154,6 +159,7 @@ class PlanningProcess:
                 config.heuristic,
                 str(config.memory_limit_mb),
                 repr(float(config.body_clearance_m)),
+                "none" if config.footholds is None else json.dumps(asdict(config.footholds)),
             ],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
@@ -375,6 +381,7 @@ def worker_main(argv: list) -> int:
     """Child side: load the environment once, then answer jobs in order until stdin closes."""
     environment_path, scenario, heuristic, memory_limit_mb = argv[0], argv[1], argv[2], int(argv[3])
     body_clearance_m = float(argv[4]) if len(argv) > 4 else 0.0
+    footholds_json = argv[5] if len(argv) > 5 else "none"
     # Keep a private stdout for frames; library prints go to stderr.
     frames_out = os.fdopen(os.dup(1), "wb", buffering=0)
     os.dup2(2, 1)
@@ -405,7 +412,12 @@ def worker_main(argv: list) -> int:
     threading.Thread(target=read_frames, name="planning-worker-frames", daemon=True).start()
     from ltl_planner.task_solver import TaskSolver
 
-    solver = TaskSolver(environment_path=environment_path, scenario=scenario, heuristic=heuristic)
+    from ltl_planner.environment.footholds import foothold_model_from_mapping
+
+    footholds = None if footholds_json == "none" else foothold_model_from_mapping(
+        json.loads(footholds_json), "<planner_node parameters>")
+    solver = TaskSolver(environment_path=environment_path, scenario=scenario, heuristic=heuristic,
+                        footholds=footholds)
     if body_clearance_m > 0.0:
         solver.environment = solver.environment.with_body_clearance(body_clearance_m)
     environment = solver.environment

@@ -41,10 +41,13 @@ class TaskSolver:
         heuristic: A* heuristic name (paper Sec. V).
     """
 
-    def __init__(self, environment_path: str, scenario: str, heuristic: str, timeout_s: float = 60.0):
+    def __init__(self, environment_path: str, scenario: str, heuristic: str, timeout_s: float = 60.0,
+                 footholds=None):
         from ltl_planner.environment.environment import Environment
 
         self.environment = Environment.from_yaml(environment_path)
+        # The robot's FootholdModel (ltl_planner.environment.footholds); None: the paper's contact point.
+        self.footholds = footholds
         self.scenario = scenario
         self.heuristic = heuristic
         self.timeout_s = timeout_s
@@ -86,7 +89,7 @@ class TaskSolver:
 
         try:
             result = plan(self.environment, dfa, scenario=self.scenario, heuristic=self.heuristic,
-                          timeout_s=self.timeout_s, should_stop=should_stop)
+                          timeout_s=self.timeout_s, should_stop=should_stop, footholds=self.footholds)
         except LtlPlannerError as error:
             return answer(FAILED, f"planner error: {error}", automaton_states=dfa.num_states)
         outcome = outcome_from_planner_result(job_id, task, result)

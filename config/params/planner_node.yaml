@@ -20,7 +20,14 @@ planner_node:
     late_plan_margin_s: 0.02
     # Re-plans of one task whose plans keep coming too late before it fails, naming the fix [-].
     max_late_replans: 3
-    # Plan with the environment's robot.clearance_m raised to at least this [m]: the biped's shanks
-    # and feet need ~0.2 m from obstacles around the planner's centre line (docs/graph.md); 0 keeps
-    # the environment file's value (Table I, `python -m ltl_planner.bench`, uses the file's 0.1 m).
-    body_clearance_m: 0.2
+    # Plan the robot's feet (ltl_planner/environment/footholds.py): every successor's left and right
+    # footholds stand inside their level, keep the edge distances, lateral separation and obstacle
+    # clearances of the foothold model (docs/planner.md); false: the paper's contact-point check
+    # (Table I, `python -m ltl_planner.bench`).
+    plan_footholds: true
+    # The foothold model's numbers. Defaults: FootholdModel in footholds.py, the one source; a field
+    # set in a 'footholds:' section here overrides it (checked at start: file, key, expected range,
+    # fix), e.g.
+    #   footholds: {level_margin_m: 0.08, obstacle_clearance_m: 0.15}
+    # Keys: step_width_m, foot_radius_m, level_margin_m, step_down_base_m, step_down_per_drop,
+    # lateral_separation_min_m, obstacle_clearance_m.

@@ -1,7 +1,10 @@
 """The robot's foothold model (ltl_planner/environment/footholds.py) on hand-made cases."""
 
 import math
+import subprocess
+import sys
 import textwrap
+from pathlib import Path
 
 import pytest
 
@@ -12,6 +15,9 @@ from ltl_planner.environment.footholds import (
     segment_box_distance, step_admissible, step_contacts, swing_path_check,
 )
 from ltl_planner.exceptions import FootholdConfigError
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ltl_locomotion"))
+from graph_test_processes import REPOSITORY, private_domain_id, ros_environment  # noqa: E402
 
 # Stairs up along +x: ground 0, tread 1 (0.15) x in [2, 2.6], tread 2 (0.30) x in [2.6, 3.2], then a
 # 0.45 level; the stairs are 1.0 m wide (y in [1.5, 2.5]) with ground beside them; a box obstacle.
@@ -163,3 +169,54 @@ def test_model_settings_are_validated_with_file_key_and_fix(tmp_path):
     path = tmp_path / "params.yaml"
     path.write_text("node:\n  footholds: {obstacle_clearance_m: 0.15}\n")
     assert load_foothold_model(path, "node.footholds").obstacle_clearance_m == 0.15
+
+
+@pytest.mark.parametrize("case", [("env1", "phi1"), ("env1", "phi2"), ("env2", "phi1"), ("env3", "phi1")])
+def test_every_foothold_of_the_shipped_plans_passes_the_model(case):
+    from ltl_planner.planner import plan
+    from ltl_planner.search.compiled import core_available
+    from ltl_planner.tasks import load_tasks
+
+    env_name, task = case
+    env = Environment.from_yaml(f"config/environments/{env_name}.yaml")
+    engine = "compiled" if core_available() else "python"
+    result = plan(env, load_tasks()[task], scenario="scn1", footholds=MODEL, timeout_s=120.0, engine=engine)
+    assert result.status == "succeeded", result.reason
+    assert check_plan(env, result.footsteps, MODEL) == []
+    footholds = plan_footholds(result.footsteps, MODEL)
+    assert len(footholds) == 2 * len(plan_contacts(result.footsteps))
+    for _, side, xy, z, _ in footholds:
+        assert foothold_admissible(env, xy, z, MODEL).ok, (side, xy, z)
+    # A stair step turning 0.3 rad would cross one foot assignment (0.018 m < 0.08 m): none turns.
+    stair_steps = [(a, b) for a, b in zip(result.footsteps[:-1], result.footsteps[1:]) if abs(a[2] - b[2]) > 1e-6]
+    assert stair_steps and all(a[3] == b[3] for a, b in stair_steps)
+
+
+def test_the_start_feet_are_checked(tmp_path):
+    from ltl_planner.planner import plan
+
+    path = tmp_path / "edge.yaml"
+    path.write_text(textwrap.dedent(STAIRS).replace("position: [0.5, 2.0]", "position: [1.9, 2.0]"))
+    env = Environment.from_yaml(path)
+    result = plan(env, "F red", footholds=MODEL)
+    assert result.status == "infeasible"
+    assert result.reason.startswith("the start's feet are not admissible: foothold (1.900, 2.100) is 0.100 m from the edge of terrain 0.150 m higher")
+    assert plan(env, "F red").status == "succeeded"  # the paper's contact point may start there
+
+
+@pytest.mark.parametrize(("parameters", "expected"), [
+    ("footholds: {level_margin_m: wide}",
+     "key 'planner_node.ros__parameters.footholds.level_margin_m': expected a number, got 'wide'; fix: a number of "
+     "metres in [0, 0.5]"),
+    ("footholds: {obstacle_clearance_m: 2.0}",
+     "key 'planner_node.ros__parameters.footholds.obstacle_clearance_m': expected a number in [0.0, 1.0], got 2.0"),
+], ids=["wrong_type", "out_of_range"])
+def test_planner_node_refuses_a_bad_foothold_parameter_naming_file_key_and_fix(tmp_path, parameters, expected):
+    params = tmp_path / "planner_node.yaml"
+    params.write_text(f"planner_node:\n  ros__parameters:\n    {parameters}\n")
+    result = subprocess.run([sys.executable, "-m", "ltl_planner.planner_node", "--ros-args", "--params-file", str(params)],
+                            env=ros_environment(private_domain_id(53)), cwd=REPOSITORY, capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 2, result.stderr
+    assert f"planner_node: cannot start: {params} (or a -p override): {expected}" in result.stderr
+    assert "Traceback" not in result.stderr
