@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
@@ -15,6 +16,9 @@ from mcap_ros2.reader import read_ros2_messages
 
 from ltl_locomotion.bag.qos_profiles import parse_offered_qos_profiles
 from ltl_locomotion.bag.reader import iter_messages, read_summary
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from graph_test_processes import private_domain_id, ros_environment  # noqa: E402
 
 PYTHON = sys.executable
 N_JOINT_STATES = 3000
@@ -78,10 +82,8 @@ time.sleep(1.0)
 
 
 def _env(offset):
-    env = dict(os.environ)
-    env["ROS_DOMAIN_ID"] = str(os.getpid() % 200 + 20 + offset)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    return env
+    # A leased domain per graph: a pid-derived one could be another suite's or a user's.
+    return ros_environment(private_domain_id(500 + offset))
 
 
 def _start_recorder(path, env, *extra):

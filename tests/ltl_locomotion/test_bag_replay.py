@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 from ltl_locomotion_msgs.msg import PlannerStatus
@@ -15,6 +16,9 @@ from sensor_msgs.msg import JointState
 from ltl_locomotion.bag.bag_writer import BagWriter
 from ltl_locomotion.bag.qos_profiles import QosProfile
 from ltl_locomotion.bag.replay import main as replay_main
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from graph_test_processes import private_domain_id, ros_environment  # noqa: E402
 
 PYTHON = sys.executable
 T0_NS = 1_700_000_000_000_000_000
@@ -48,10 +52,8 @@ print(json.dumps(received), flush=True)
 
 
 def _env(offset):
-    env = dict(os.environ)
-    env["ROS_DOMAIN_ID"] = str(os.getpid() % 200 + 20 + offset)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    return env
+    # A leased domain per graph: a pid-derived one could be another suite's or a user's.
+    return ros_environment(private_domain_id(600 + offset))
 
 
 @pytest.fixture(scope="module")

@@ -14,6 +14,8 @@ import textwrap
 
 import pytest
 
+from ltl_locomotion.ros_domain import lease_free_domain
+
 PUBLISHER = textwrap.dedent(
     """
     import select, sys, time, rclpy
@@ -80,10 +82,12 @@ SUBSCRIBER = textwrap.dedent(
 @pytest.fixture
 def ros_env():
     """Environment of a fresh process on a DDS domain of its own (no cross-talk with other tests)."""
+    lease = lease_free_domain()
     env = dict(os.environ)
-    env["ROS_DOMAIN_ID"] = str(100 + os.getpid() % 100)
+    env["ROS_DOMAIN_ID"] = str(lease.domain_id)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    return env
+    yield env
+    lease.release()
 
 
 def test_footstep_plan_fields_survive_dds_between_processes(ros_env):
