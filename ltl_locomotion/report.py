@@ -248,7 +248,9 @@ def run_end(record: RunRecord) -> dict:
     if fall is not None:
         how, detail, time_s = "fell", fall.detail, _stamp_s(fall.header)
     elif verdict in ("violated", "satisfied"):
-        how, detail, time_s = verdict, record.progress[-1].task, _stamp_s(record.progress[-1].header)
+        last = record.progress[-1]
+        how, time_s = verdict, _stamp_s(last.header)
+        detail = f"task monitor: {verdict} in automaton state {last.automaton_state}"
     else:
         how, detail = "ended", f"task {verdict or 'not monitored'} when the recording stopped"
         time_s = record.com_time_s[-1] if record.com_time_s else 0.0

@@ -46,7 +46,11 @@ def _draw_top_view(axes, record, environment, steps: list, end: dict | None) -> 
         marker, colour, word = _END_STYLE.get(end["how"], ("o", "black", end["how"].upper()))
         x, y = end["com_in_world"][:2]
         axes.plot([x], [y], marker, color=colour, markersize=14, markeredgecolor="white", label=f"end: {word}")
-        axes.annotate(f"{word} t={end['time_s']:.2f} s\n{end['detail'][:70]}", (x, y), xytext=(8, 8),
+        # The label goes towards the middle of the plot so that it stays inside the axes.
+        x_low, x_high = axes.get_xlim()
+        right_half = x > 0.5 * (x_low + x_high)
+        axes.annotate(f"{word} t={end['time_s']:.2f} s\n{end['detail'][:70]}", (x, y),
+                      xytext=(-10 if right_half else 10, 10), ha="right" if right_half else "left",
                       textcoords="offset points", fontsize=7, color=colour,
                       bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.8})
     axes.set_xlabel("x in world [m]")

@@ -32,8 +32,9 @@ DEFAULT_TASKS = ("env1:phi1", "env1:phi2", "env2:phi1", "env3:phi1")
 OUTCOME_PREFIX = "ltl_launch: "
 # controller_node's log line when it takes a plan: the robot steps it will walk (robot-paced: ~2 per planner step).
 ROBOT_STEPS_LINE = re.compile(r"\[controller_node\]: plan for .*: (\d+) steps")
-# Wall seconds a run may take beyond the planner's wait, per simulated second (RTF >= 0.1).
-WALL_PER_SIM_S = 10.0
+# Wall seconds a run may take beyond the planner's wait, per simulated second: a safety cap only
+# (the launcher's own --timeout ends the run); env1 phi1 ran at RTF 0.05 on the shared 2-core machine.
+WALL_PER_SIM_S = 30.0
 
 
 class BenchArgumentError(LtlLocomotionError):
