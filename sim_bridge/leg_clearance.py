@@ -110,15 +110,6 @@ def distance_or_nan(pair: LinkTerrainDistance | None) -> float:
     return float("nan") if pair is None else float(pair.distance_m)
 
 
-def nearest(pairs) -> LinkTerrainDistance | None:
-    """The pair with the smallest distance among ``pairs`` (None when empty)."""
-    best = None
-    for pair in pairs:
-        if pair is not None and (best is None or pair.distance_m < best.distance_m):
-            best = pair
-    return best
-
-
 def monitor_for(backend) -> LegClearanceMonitor | None:
     """A LegClearanceMonitor on ``backend``, or None for a backend without the closest-point query
     (a test double): the simulator then reports no leg distance (NaN)."""
@@ -128,4 +119,4 @@ def monitor_for(backend) -> LegClearanceMonitor | None:
 
 
 __all__ = ["LEG_LINK_NAMES", "LegClearanceMonitor", "LegClearanceSettingsError", "LinkTerrainDistance",
-           "distance_or_nan", "monitor_for", "nearest"]
+           "distance_or_nan", "monitor_for"]
