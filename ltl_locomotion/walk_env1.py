@@ -4,7 +4,7 @@
 times t_k, ζ_k, t_{k+1} and the CoM samples. In the paper's prismatic-pendulum primitive the CoM is
 at its apex above p_k at t_k and the stance switches to p_{k+1} at ζ_k, so foot p_{k+1} touches down
 at ζ_k. The robot's feet sit under its hips: each goes half the step width to its own side of p_k
-(as ltl_locomotion.plan_conversion does for the ROS path). The robot starts at rest on both feet
+(as qp_controller.gait.conversion does for the ROS path). The robot starts at rest on both feet
 ``initial_double_support_s`` before the plan's t = 0 (the planner starts moving at 0.5 m/s).
 """
 
@@ -13,7 +13,12 @@ import numpy as np
 import yaml
 
 from ltl_locomotion.config_paths import config_directory, resolve_environment
-from ltl_locomotion.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, robot_paced_plan
+from qp_controller.gait.robot_paced import (
+    ROBOT_PACED_CONTROLLER_CONFIG,
+    RobotFootholds,
+    model_paced_plan,
+    robot_paced_plan,
+)
 from qp_controller.lip_plan import _com_samples
 from qp_controller.plan import FEET, Footstep, WalkingPlan
 from ltl_planner.environment.footholds import FootholdModel
@@ -105,15 +110,19 @@ def env1_scenario(
             "fix the planner or the task before walking it"
         )
     if robot_paced:
-        walking_plan = robot_paced_plan_from_result(result, environment)
+        walking_plan = robot_paced_plan_from_result(result, environment, footholds)
     else:
         walking_plan = walking_plan_from_result(result, environment, time_scale, keyframe_bounds, com_height_override_m)
     config = ENV1_CONTROLLER_CONFIG if robot_paced else None
     return Scenario("env1", terrain_from_environment(environment), walking_plan, config)
 
 
-def robot_paced_plan_from_result(result, environment, **options) -> WalkingPlan:
-    """The robot-paced WalkingPlan (ltl_locomotion.robot_paced.robot_paced_plan, the same function
-    the graph's controller_node uses for ``gait: robot_paced``) of a succeeded ``PlanResult``'s
-    contact path on ``environment``; ``options`` as robot_paced_plan's."""
-    return robot_paced_plan(result.footsteps, FEET[result.steps[0].foot], environment.terrain.height_scalar, **options)
+def robot_paced_plan_from_result(result, environment, footholds: FootholdModel | None = None, **options) -> WalkingPlan:
+    """The robot-paced WalkingPlan of a succeeded ``PlanResult``'s contact path on ``environment``:
+    with ``footholds`` (the model the planner checked the plan with) the robot contacts and feet of
+    that model (qp_controller.gait.robot_paced.model_paced_plan, what the graph's controller_node
+    walks for ``gait: robot_paced``), else robot_paced_plan on the terrain; ``options`` as theirs."""
+    first_foot = FEET[result.steps[0].foot]
+    if footholds is not None:
+        return model_paced_plan(result.footsteps, first_foot, RobotFootholds(environment, footholds), **options)
+    return robot_paced_plan(result.footsteps, first_foot, environment.terrain.height_scalar, **options)

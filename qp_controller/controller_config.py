@@ -38,6 +38,9 @@ class ControllerConfig:
     swing_clearance_down_m: float | None = None
     swing_target_freeze_phase: float = 0.8
     touchdown_min_phase: float = 0.7
+    # A swing-foot contact this far (or more) above or below the target's height is not a touchdown
+    # (an edge caught on the way) [m]; the swing goes on.
+    touchdown_level_tolerance_m: float = 0.03
     touchdown_sink_m: float = 0.0
     touchdown_speed_m_s: float = 0.3
     swing_apex_phase: float = 0.45

@@ -17,12 +17,13 @@ is at one of the boundaries it published (the planner plans a task received mid-
 one) is walked from that touchdown on, without stopping (WalkingController.replace_plan); a plan
 that arrives after its boundary has passed is not walked, and the node says so.
 
-Gait (parameter ``gait``, ltl_locomotion.plan_conversion.first_plan_from_messages): a plan received
+Gait (parameter ``gait``, qp_controller.gait.conversion.first_plan_from_messages): a plan received
 while standing is walked ``as_planned`` (the planner's steps, times and c(t)) or ``robot_paced``
 (the planner's contact path in 0.4 s robot steps, as ``ltl_walk env1``; the controller then runs
-with ltl_locomotion.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG). sim_node's ``gait`` must be the
+with qp_controller.gait.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG). sim_node's ``gait`` must be the
 same: the first plan is walked only if the measured CoM is where that plan's standing posture puts
-it. A replacement mid-walk is converted as planned whatever the gait (docs/preemption.md).
+it. A replacement mid-walk is converted in the same gait, by the same conversion
+(qp_controller.gait.conversion.replacement_plan_from_messages, docs/preemption.md).
 
 A WaitSet + take loop (ltl_locomotion.take_loop_node) is the only reader: at 1 kHz the
 executor's per-message overhead would eat the tick.
@@ -120,7 +121,7 @@ class ControllerNode(Node):
         """``controller_factory(gait) -> WalkingController`` (``gait`` one of plan_conversion.GAITS)."""
         super().__init__("controller_node")
         from ltl_locomotion.parameters_node import declare
-        from ltl_locomotion.plan_conversion import GAITS
+        from qp_controller.gait.conversion import GAITS
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
         declare(self, "diagnostics_stride", 1, "every n-th tick, n >= 1", rule=lambda value: value >= 1,
@@ -139,6 +140,10 @@ class ControllerNode(Node):
 
         # Terrain heights let the controller keep feedback-moved footholds on the planned level.
         self._environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
+        from qp_controller.gait.robot_paced import RobotFootholds
+
+        # The robot's foothold model, as the planner checks it: robot-paced plans walk its contacts.
+        self._footholds = RobotFootholds(self._environment)
         self._effort_publisher = self.create_publisher(JointState, "/controller/effort", LOCKSTEP_QOS)
         self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics", LOCKSTEP_QOS)
         self._boundary_publisher = self.create_publisher(StepBoundary, "/controller/step_boundary", LATCHED_QOS)
@@ -203,7 +208,7 @@ class ControllerNode(Node):
     def _take_plan(self, observation) -> None:
         """The plan received since the last tick: the first plan, a replacement from a published step
         boundary, or a new walk once the last one is done (module docstring)."""
-        from ltl_locomotion.plan_conversion import (
+        from qp_controller.gait.conversion import (
             PlanConversionError,
             first_plan_from_messages,
             initial_stance_position,
@@ -219,9 +224,10 @@ class ControllerNode(Node):
             boundary = self._matching_boundary(*initial_stance_position(footsteps)) if self._has_plan else None
             if boundary is not None:
                 plan = replacement_plan_from_messages(footsteps, com, boundary.other_position_in_world,
-                                                      terrain_height_m=terrain)
+                                                      terrain_height_m=terrain, gait=self._gait,
+                                                      footholds=self._footholds)
             else:
-                plan = first_plan_from_messages(footsteps, com, self._gait, terrain)
+                plan = first_plan_from_messages(footsteps, com, self._gait, terrain, footholds=self._footholds)
         except PlanConversionError as error:
             log.error(f"ignoring the plan for {footsteps.task!r}: {error}")
             return
@@ -276,7 +282,7 @@ class ControllerNode(Node):
 
     def _stands_on(self, plan, observation) -> bool:
         """True when the measured CoM is where sim_node's reset for ``plan`` puts it; else say why."""
-        from ltl_locomotion.plan_conversion import STANDING_COM_TOLERANCE_M, standing_com_in_world
+        from qp_controller.gait.conversion import STANDING_COM_TOLERANCE_M, standing_com_in_world
 
         expected = standing_com_in_world(plan)
         offset_m = float(np.linalg.norm(observation.com_position_in_world - expected))
@@ -406,7 +412,7 @@ def _point(values):
 
 def _boundary_message(boundary, task: str, header) -> StepBoundary:
     """StepBoundary message of a qp_controller StepBoundary (sphere centres -> ground contact points)."""
-    from ltl_locomotion.plan_conversion import FOOT_RADIUS_M, LEFT, RIGHT
+    from qp_controller.gait.conversion import FOOT_RADIUS_M, LEFT, RIGHT
 
     down = np.array([0.0, 0.0, FOOT_RADIUS_M])
     return StepBoundary(
@@ -444,9 +450,9 @@ def _diagnostics_message(diagnostics, header) -> ControllerDiagnostics:
 
 def build_walking_controller(gait: str = "as_planned"):
     """The WalkingController of qp_controller on the project's URDF, configured for ``gait``
-    (robot_paced: ltl_locomotion.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG, as ltl_walk env1)."""
-    from ltl_locomotion.plan_conversion import ROBOT_PACED
-    from ltl_locomotion.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG
+    (robot_paced: qp_controller.gait.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG, as ltl_walk env1)."""
+    from qp_controller.gait.conversion import ROBOT_PACED
+    from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG
     from qp_controller.robot_model import load_robot_model
     from qp_controller.walking_controller import ControllerConfig, WalkingController
 

@@ -9,6 +9,10 @@ class PlanError(QpControllerError):
     """A WalkingPlan is malformed (too few footsteps, non-increasing times, wrong foot order)."""
 
 
+class PlanConversionError(PlanError):
+    """The planner's messages cannot become a WalkingPlan; names the field and the fix."""
+
+
 class StateError(QpControllerError):
     """The measured state handed to the controller is unusable (non-finite, missing joints)."""
 

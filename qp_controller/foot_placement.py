@@ -28,6 +28,10 @@ class PlacementLimits:
     max_forward_m: float = 0.8
     min_lateral_m: float = 0.12
     max_lateral_m: float = 0.5
+    # A planned foothold less than this to its own side of the stance foot is crossed; it is moved
+    # (guarded_nominal) before the placement law and the reach box see it (the foothold model's
+    # lateral_separation_min_m).
+    min_nominal_lateral_m: float = 0.08
 
 
 def omega(com_height_m: float) -> float:
@@ -139,23 +143,29 @@ def keep_on_level(
     edge_margin_m: float = 0.06,
     tolerance_m: float = 0.01,
     iterations: int = 8,
+    admissible: Callable[[np.ndarray], bool] | None = None,
+    heading_rad: float = 0.0,
 ) -> np.ndarray:
     """The point furthest along nominal -> target whose neighbourhood lies on the planned level.
 
     Sec. VII-B moves the next foot by bisection so that the keyframe stays in its bounded set; here
     the bounded set is the planned foothold level: a point is admissible when the terrain within
-    ``edge_margin_m`` (centre and four neighbours) is at ``level_m`` within ``tolerance_m``. The
-    nominal foothold is assumed admissible; the boundary is found by bisection on the segment.
+    ``edge_margin_m`` (centre and four neighbours) is at ``level_m`` within ``tolerance_m``, or, when
+    given, ``admissible(xy)`` holds (e.g. the robot's foothold model). An inadmissible nominal is
+    first replaced by the nearest admissible point around it (search_admissible, along
+    ``heading_rad`` and sideways), never used as is; the boundary is then found by bisection on the
+    segment from there to the target. Where no admissible point is found near the nominal, the
+    nominal is returned (the controller guards its nominal first: guarded_nominal).
     """
-
-    def admissible(xy: np.ndarray) -> bool:
-        for dx, dy in ((0.0, 0.0), (edge_margin_m, 0.0), (-edge_margin_m, 0.0), (0.0, edge_margin_m), (0.0, -edge_margin_m)):
-            if abs(terrain_height_m(float(xy[0] + dx), float(xy[1] + dy)) - level_m) > tolerance_m:
-                return False
-        return True
-
+    if admissible is None:
+        admissible = level_admissible(terrain_height_m, level_m, edge_margin_m, tolerance_m)
     if admissible(target_xy):
         return target_xy
+    if not admissible(nominal_xy):
+        found = search_admissible(nominal_xy, heading_rad, admissible)
+        if found is None:
+            return nominal_xy
+        nominal_xy = found
     low, high = 0.0, 1.0
     for _ in range(iterations):
         middle = 0.5 * (low + high)
@@ -164,6 +174,109 @@ def keep_on_level(
         else:
             high = middle
     return nominal_xy + low * (target_xy - nominal_xy)
+
+
+def level_admissible(
+    terrain_height_m: Callable[[float, float], float], level_m: float, edge_margin_m: float = 0.06,
+    tolerance_m: float = 0.01,
+) -> Callable[[np.ndarray], bool]:
+    """Test of a foothold xy [m]: the terrain at it and ``edge_margin_m`` around it (four points)
+    is at ``level_m`` within ``tolerance_m`` (used where no robot foothold model is given)."""
+
+    def admissible(xy: np.ndarray) -> bool:
+        for dx, dy in ((0.0, 0.0), (edge_margin_m, 0.0), (-edge_margin_m, 0.0), (0.0, edge_margin_m), (0.0, -edge_margin_m)):
+            if abs(terrain_height_m(float(xy[0] + dx), float(xy[1] + dy)) - level_m) > tolerance_m:
+                return False
+        return True
+
+    return admissible
+
+
+# Directions of the foothold search in the heading frame, in the order tried on each ring:
+# along the heading (a riser in front or behind), sideways (a side edge), then the diagonals.
+_SEARCH_DIRECTIONS = tuple(
+    (float(np.cos(a)), float(np.sin(a))) for a in np.deg2rad([0, 180, 90, -90, 45, -45, 135, -135])
+)
+
+
+def search_admissible(
+    nominal_xy: np.ndarray,
+    heading_rad: float,
+    admissible: Callable[[np.ndarray], bool],
+    max_radius_m: float = 0.15,
+    spacing_m: float = 0.01,
+) -> np.ndarray | None:
+    """The admissible point nearest ``nominal_xy`` [m] on rings of ``spacing_m`` up to ``max_radius_m``
+    (eight directions of the heading frame per ring, along the heading first), or None."""
+    nominal_xy = np.asarray(nominal_xy, dtype=float)
+    if admissible(nominal_xy):
+        return nominal_xy
+    c, s = np.cos(heading_rad), np.sin(heading_rad)
+    for ring in range(1, int(round(max_radius_m / spacing_m)) + 1):
+        radius = ring * spacing_m
+        for fx, fy in _SEARCH_DIRECTIONS:
+            candidate = nominal_xy + radius * np.array([c * fx - s * fy, s * fx + c * fy])
+            if admissible(candidate):
+                return candidate
+    return None
+
+
+def lateral_offset_m(xy: np.ndarray, stance_xy: np.ndarray, heading_rad: float, swing_is_left: bool) -> float:
+    """How far ``xy`` lies to the swing foot's own side of the stance foot in the heading frame [m]."""
+    side = 1.0 if swing_is_left else -1.0
+    d = np.asarray(xy, dtype=float) - np.asarray(stance_xy, dtype=float)
+    return float(side * (-np.sin(heading_rad) * d[0] + np.cos(heading_rad) * d[1]))
+
+
+@dataclass(frozen=True)
+class GuardedFoothold:
+    """A planned foothold after the guards (guarded_nominal).
+
+    xy: the foothold the placement law starts from [m]. found: False when no admissible,
+    uncrossed point was found within the search radius (xy is then the planned one). moved_m:
+    distance from the planned foothold [m]. was_crossed / was_inadmissible: what the planned one failed.
+    """
+
+    xy: np.ndarray
+    found: bool
+    moved_m: float
+    was_crossed: bool
+    was_inadmissible: bool
+
+
+def guarded_nominal(
+    nominal_xy: np.ndarray,
+    stance_xy: np.ndarray,
+    heading_rad: float,
+    swing_is_left: bool,
+    admissible: Callable[[np.ndarray], bool] | None,
+    limits: PlacementLimits,
+    max_radius_m: float = 0.15,
+) -> GuardedFoothold:
+    """The nearest point to the planned foothold that is admissible (when ``admissible`` is given)
+    and not crossed (at least ``limits.min_nominal_lateral_m`` to its side of the stance foot).
+
+    A crossed nominal would reach clamp_to_reach, which moves the nominal itself (and with it the
+    step timing); an inadmissible one would turn keep_on_level's bisection off. Both are searched
+    around instead (search_admissible).
+    """
+    nominal_xy = np.asarray(nominal_xy, dtype=float)
+
+    def uncrossed(xy: np.ndarray) -> bool:
+        return lateral_offset_m(xy, stance_xy, heading_rad, swing_is_left) >= limits.min_nominal_lateral_m
+
+    was_crossed = not uncrossed(nominal_xy)
+    was_inadmissible = admissible is not None and not admissible(nominal_xy)
+    if not (was_crossed or was_inadmissible):
+        return GuardedFoothold(nominal_xy, True, 0.0, False, False)
+
+    def ok(xy: np.ndarray) -> bool:
+        return uncrossed(xy) and (admissible is None or admissible(xy))
+
+    found = search_admissible(nominal_xy, heading_rad, ok, max_radius_m)
+    if found is None:
+        return GuardedFoothold(nominal_xy, False, 0.0, was_crossed, was_inadmissible)
+    return GuardedFoothold(found, True, float(np.linalg.norm(found - nominal_xy)), was_crossed, was_inadmissible)
 
 
 def next_apex_velocity(com_x_m: float, com_v_m_s: float, step_length_m: float, omega_1_s: float) -> float:

@@ -39,6 +39,9 @@ class WalkingPlan:
     at rest in double support instead of continuing to fall forward.
     terrain_height_m: optional terrain height z(x, y) in world [m]; when given, the controller
     keeps each feedback-moved foothold on the planned level (away from stair edges).
+    foothold_admissible: optional (x, y, level_m) -> whether a foot may stand there [m] (the robot's
+    foothold model, ltl_planner.environment.footholds, bound by the plan conversion); when given it
+    replaces the terrain-only test of a foothold (the terrain within 6 cm at the level).
     step_length_bounds_m, apex_velocity_bounds_m_s: optional keyframe bounds of the planner
     (Sec. VII-A); when given, the controller bisects the next step length inside its bounds so
     that the predicted next apex velocity stays inside its bounds (Sec. VII-B).
@@ -49,6 +52,7 @@ class WalkingPlan:
     com_height_m: float = 0.65
     final_capture_step: bool = True
     terrain_height_m: Callable[[float, float], float] | None = None
+    foothold_admissible: Callable[[float, float, float], bool] | None = None
     step_length_bounds_m: tuple[float, float] | None = None
     apex_velocity_bounds_m_s: tuple[float, float] | None = None
 

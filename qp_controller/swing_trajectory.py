@@ -129,23 +129,28 @@ def swing_sample_timed(
 class SwingTerrainSettings:
     """How a swing clears the terrain under its path (lengths [m], phases of the swing [-]).
 
-    pad_m: radius around the foot centre that must clear the terrain (foot sphere and the
-    shank above it). apex_margin_m: the apex stands this far above the highest padded terrain
-    under the path (foot sphere bottom). riser_distance_m / late_start_phase: when terrain higher
-    than the lift-off lies within riser_distance_m along the path, the foot only lifts until
-    late_start_phase before it moves forward. descent_past_m: the descent starts once the foot is
-    this far past the last path point whose padded terrain is higher than the target.
-    max_descent_phase: the descent starts no later than this (IHMC's CollisionFreeSwingCalculator
-    keeps the foot high until 85 % of the path). sample_spacing_m: spacing of the terrain samples
-    along the path. level_tolerance_m: terrain within this of a level counts as that level.
+    pad_m: half width of the band along the path that must clear the terrain (foot sphere and
+    the shank above it; the band ends at the path's ends: the foot never goes beyond its target).
+    apex_margin_m: the apex stands this far above the highest terrain in that band (foot sphere
+    bottom). riser_distance_m / late_start_phase / rise_margin_m: when terrain higher than the
+    lift-off lies within riser_distance_m along the path, the foot only lifts before it moves
+    forward, for the shortest of late_start_step_phase, 2 x that, ... up to late_start_phase that
+    keeps its bottom rise_margin_m above that terrain while it rises. descent_past_m: the descent
+    starts once the foot is this far past the last path point whose band is higher than the
+    target. max_descent_progress: the descent starts no later than this fraction of the path
+    (IHMC's CollisionFreeSwingCalculator keeps the foot high until 85 % of the path).
+    sample_spacing_m: spacing of the terrain samples along the path. level_tolerance_m: terrain
+    within this of a level counts as that level.
     """
 
     pad_m: float = 0.05
     apex_margin_m: float = 0.05
     riser_distance_m: float = 0.2
     late_start_phase: float = 0.25
+    late_start_step_phase: float = 0.05
+    rise_margin_m: float = 0.02
     descent_past_m: float = 0.04
-    max_descent_phase: float = 0.85
+    max_descent_progress: float = 0.85
     sample_spacing_m: float = 0.02
     level_tolerance_m: float = 0.005
 
@@ -180,16 +185,34 @@ _RING = tuple((float(np.cos(a)), float(np.sin(a))) for a in np.linspace(0.0, 2.0
 
 
 def _path_profile(start: np.ndarray, target: np.ndarray, terrain_height_m, settings: SwingTerrainSettings):
-    """(path fractions, padded terrain heights [m]) at ``sample_spacing_m`` along start -> target (xy)."""
-    length = float(np.hypot(target[0] - start[0], target[1] - start[1]))
+    """(path fractions, band heights [m], path length [m]): the highest terrain across the band of
+    half width ``pad_m`` at ``sample_spacing_m`` along start -> target (xy)."""
+    dx, dy = float(target[0] - start[0]), float(target[1] - start[1])
+    length = float(np.hypot(dx, dy))
     count = max(int(np.ceil(length / settings.sample_spacing_m)), 1) + 1
     fractions = np.linspace(0.0, 1.0, count)
+    nx, ny = (-dy / length, dx / length) if length > 0.0 else (0.0, 0.0)
+    offsets = [settings.pad_m * w for w in (-1.0, -0.5, 0.0, 0.5, 1.0)] if length > 0.0 else [0.0]
     heights = np.array([
-        padded_terrain_height_m(terrain_height_m, float(start[0] + f * (target[0] - start[0])),
-                                float(start[1] + f * (target[1] - start[1])), settings.pad_m)
+        max(terrain_height_m(float(start[0] + f * dx + o * nx), float(start[1] + f * dy + o * ny)) for o in offsets)
         for f in fractions
     ])
     return fractions, heights, length
+
+
+def _rise_clears(start, target, shape: SwingShape, terrain_height_m, settings: SwingTerrainSettings,
+                 foot_radius_m: float, duration_s: float = 1.0) -> bool:
+    """True when, while it rises, the foot's bottom stays ``rise_margin_m`` above the terrain higher
+    than the lift-off within ``pad_m`` of it (outside ``pad_m`` of the lift-off point)."""
+    start_level = start[2] - foot_radius_m
+    for phase in np.linspace(0.0, shape.rise_end_phase, 24):
+        x, y, z = swing_sample_shaped(start, target, phase * duration_s, duration_s, shape).position_in_world
+        if np.hypot(x - start[0], y - start[1]) < settings.pad_m:
+            continue
+        highest = padded_terrain_height_m(terrain_height_m, float(x), float(y), settings.pad_m)
+        if highest > start_level + settings.level_tolerance_m and z - foot_radius_m - highest < settings.rise_margin_m:
+            return False
+    return True
 
 
 def _phase_of_progress(progress: float, start_phase: float, end_phase: float) -> float:
@@ -221,15 +244,23 @@ def plan_swing_shape(
     apex = max(max(start_in_world[2], target_in_world[2]) + clearance_m,
                float(np.max(heights)) + foot_radius_m + settings.apex_margin_m)
     if horizontal_start_phase is None:
+        horizontal_start_phase = 0.0
         near = fractions * length <= settings.riser_distance_m
-        riser = np.any(heights[near] > start_in_world[2] - foot_radius_m + settings.level_tolerance_m)
-        horizontal_start_phase = settings.late_start_phase if riser else 0.0
+        if np.any(heights[near] > start_in_world[2] - foot_radius_m + settings.level_tolerance_m):
+            # Lift before moving, no longer than the riser needs (a late start speeds the horizontal up).
+            candidates = np.arange(settings.late_start_step_phase, settings.late_start_phase + 1e-9,
+                                   settings.late_start_step_phase)
+            horizontal_start_phase = float(candidates[-1]) if candidates.size else settings.late_start_phase
+            for candidate in (0.0, *candidates):
+                trial = SwingShape(apex, rise_end_phase, float(candidate), horizontal_end_phase, rise_end_phase)
+                if _rise_clears(start_in_world, target_in_world, trial, terrain_height_m, settings, foot_radius_m):
+                    horizontal_start_phase = float(candidate)
+                    break
     higher = np.nonzero(heights > target_in_world[2] - foot_radius_m + settings.level_tolerance_m)[0]
     descent = rise_end_phase
     if higher.size and length > 0.0:
-        clear = fractions[higher[-1]] + settings.descent_past_m / length
+        clear = min(fractions[higher[-1]] + settings.descent_past_m / length, settings.max_descent_progress)
         descent = max(descent, _phase_of_progress(clear, horizontal_start_phase, horizontal_end_phase))
-    descent = min(descent, max(settings.max_descent_phase, rise_end_phase))
     return SwingShape(apex, rise_end_phase, horizontal_start_phase, horizontal_end_phase, descent)
 
 

@@ -34,16 +34,20 @@ from qp_controller.diagnostics import ControllerDiagnostics
 from qp_controller.exceptions import PlanError, StateError
 from qp_controller.foot_placement import (
     GRAVITY_M_S2,
+    GuardedFoothold,
     angular_momentum_velocity,
     bisect_step_length,
     clamp_to_reach,
+    guarded_nominal,
     keep_on_level,
+    level_admissible,
     nominal_step_dcms,
     offset_decay_gain,
     omega,
     predict_dcm,
 )
 from qp_controller.gait.step_swing import StepSwing
+from qp_controller.gait.touchdown import touchdown_accepted
 from qp_controller.model_terms import ModelTerms, compute_model_terms, state_from_observation
 from qp_controller.plan import FEET, Footstep, WalkingPlan
 from qp_controller.plan_replacement import PlanSwitch, StepBoundary
@@ -177,6 +181,7 @@ class WalkingController:
         self._double_support_until_s = 0.0
         self._dcm_error_integral = np.zeros(2)
         self._prediction_bias = {foot: np.zeros(2) for foot in FEET}
+        self._guarded: list[tuple[int, GuardedFoothold]] = []
         self._last_prediction = None
         self._dcm_now = np.zeros(2)
         self._com_now = np.zeros(3)
@@ -319,12 +324,15 @@ class WalkingController:
         predicted = predict_dcm(first_landing[:2], dcm_at_first, duration_s, self._w)
         predicted = predicted - self._heading_frame(k + 1) @ self._prediction_bias[step.foot]
         nominal = np.asarray(step.position_in_world, dtype=float)
+        guarded = self._guarded_nominal(k + 1, first_landing[:2]).xy
         gain = offset_decay_gain(self._w, self._duration_after(k + 1), cfg.placement_decay_per_step)
-        target = nominal[:2] + gain * (predicted - self._nominal_dcm[k + 1]) + self._integral_correction(k + 1, step.foot)
+        target = guarded + gain * (predicted - self._nominal_dcm[k + 1]) + self._integral_correction(k + 1, step.foot)
         xy = clamp_to_reach(target, first_landing[:2], step.heading_rad, step.foot == FEET[0], cfg.placement,
-                            nominal_xy=nominal[:2])
-        if self._plan.terrain_height_m is not None:
-            xy = keep_on_level(nominal[:2], xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m)
+                            nominal_xy=guarded)
+        admissible = self._admissible(k + 1)
+        if admissible is not None:
+            xy = keep_on_level(guarded, xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m,
+                               admissible=admissible, heading_rad=step.heading_rad)
         return np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
 
     def _boundary(self, index: int, touchdown_index: int, time_s: float, position, other) -> StepBoundary:
@@ -489,8 +497,9 @@ class WalkingController:
             duration = self._step_duration()
             elapsed = t - self._step_start_s
             phase = elapsed / duration
-            contact = observation.foot_contacts[swing_foot].in_contact
-            if contact and phase >= cfg.touchdown_min_phase:
+            if touchdown_accepted(observation.foot_contacts[swing_foot].in_contact, phase,
+                                  float(terms.foot_positions_in_world[swing_foot][2]), float(self._swing_target[2]),
+                                  cfg.touchdown_min_phase, cfg.touchdown_level_tolerance_m):
                 self._touchdown(terms, swing_foot, t)
                 swing_foot = None if self._phase not in (
                     diag.PHASE_SINGLE_SUPPORT_LEFT, diag.PHASE_SINGLE_SUPPORT_RIGHT) else self._swing_foot()
@@ -604,6 +613,9 @@ class WalkingController:
         self._swing_start = self._other_position.copy()
         self._swing_target = np.array(self._plan.footsteps[self._step_index].position_in_world, dtype=float)
         self._swing = StepSwing(self.config, self._plan.terrain_height_m, self._swing_start, self._swing_target)
+        self._nominal = self._guarded_nominal(self._step_index, self._stance_position[:2])
+        if self._nominal.moved_m > 0.0 or not self._nominal.found:
+            self._guarded.append((self._step_index, self._nominal))
 
     def _swing_reference(self, terms: ModelTerms, swing_foot: str, t: float, dcm: np.ndarray):
         cfg = self.config
@@ -617,8 +629,10 @@ class WalkingController:
             if cfg.adapt_step_timing and clamped_m > cfg.timing_clamp_tolerance_m:
                 duration = self._shorten_step(swing_foot, dcm, elapsed, duration)
                 xy, _ = self._placement(swing_foot, dcm, duration - elapsed)
-            if self._plan.terrain_height_m is not None:
-                xy = keep_on_level(nominal[:2], xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m)
+            admissible = self._admissible(k)
+            if admissible is not None:
+                xy = keep_on_level(self._nominal.xy, xy, nominal[2] - FOOT_RADIUS_M, self._plan.terrain_height_m,
+                                   admissible=admissible, heading_rad=steps[k].heading_rad)
             self._swing_target = np.array([xy[0], xy[1], nominal[2] - cfg.touchdown_sink_m])
         # The swing starts after the step's double support (if any) and ends at the scheduled touchdown.
         lift_off_delay = self._swing_start_s - self._step_start_s
@@ -630,6 +644,29 @@ class WalkingController:
             velocity_ref - velocity
         )
         return accel, float(np.linalg.norm(sample.position_in_world - position))
+
+    def _admissible(self, k: int):
+        """Foothold test of step k's level: the plan's foothold model, else the terrain-only test, else None."""
+        plan = self._plan
+        level_m = float(plan.footsteps[k].position_in_world[2]) - FOOT_RADIUS_M
+        if plan.foothold_admissible is not None:
+            model = plan.foothold_admissible
+            return lambda xy: model(float(xy[0]), float(xy[1]), level_m)
+        if plan.terrain_height_m is not None:
+            return level_admissible(plan.terrain_height_m, level_m)
+        return None
+
+    def _guarded_nominal(self, k: int, stance_xy: np.ndarray) -> GuardedFoothold:
+        """Step k's planned foothold, uncrossed and admissible (foot_placement.guarded_nominal)."""
+        step = self._plan.footsteps[k]
+        return guarded_nominal(np.asarray(step.position_in_world[:2], dtype=float), stance_xy, step.heading_rad,
+                               step.foot == FEET[0], self._admissible(k), self.config.placement)
+
+    @property
+    def guarded_footholds(self) -> list[tuple[int, GuardedFoothold]]:
+        """(plan footstep index, guard result) of every step whose planned foothold was moved or had
+        no admissible point near it, since reset (indices of the plan walked at the time)."""
+        return list(self._guarded)
 
     def _placement(self, swing_foot: str, dcm: np.ndarray, remaining_s: float) -> tuple[np.ndarray, float]:
         """Step-to-step law (foot_placement module) for a touchdown ``remaining_s`` from now:
@@ -652,14 +689,12 @@ class WalkingController:
             offset = self._nominal_dcm[k] - planned_stance
             target = stance + step + gain * (predicted - (stance + offset))
         else:
-            target = np.asarray(steps[k].position_in_world[:2], dtype=float) + gain * (predicted - self._nominal_dcm[k])
+            target = self._nominal.xy + gain * (predicted - self._nominal_dcm[k])
         target = target + self._integral_correction(k, swing_foot)
         if self._plan.step_length_bounds_m is not None and self._plan.apex_velocity_bounds_m_s is not None:
             target = self._keyframe_bounded(target, dcm, remaining_s)
-        xy = clamp_to_reach(
-            target, stance, steps[k].heading_rad, swing_foot == FEET[0], cfg.placement,
-            nominal_xy=np.asarray(steps[k].position_in_world[:2], dtype=float),
-        )
+        xy = clamp_to_reach(target, stance, steps[k].heading_rad, swing_foot == FEET[0], cfg.placement,
+                            nominal_xy=self._nominal.xy)
         return xy, float(np.linalg.norm(xy - target))
 
     def _keyframe_bounded(self, target: np.ndarray, dcm: np.ndarray, remaining_s: float) -> np.ndarray:

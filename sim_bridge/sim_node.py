@@ -2,7 +2,7 @@
 
 Start: it waits (simulation time standing still at 0) for the first plan on /plan/footsteps +
 /plan/com_trajectory, resets the robot once, standing on the plan's initial contacts
-(ltl_locomotion.plan_conversion.first_plan_from_messages for the ``gait`` parameter, the function
+(qp_controller.gait.conversion.first_plan_from_messages for the ``gait`` parameter, the function
 controller_node converts the plan with: set the same gait on both), and from then on only joint
 torques move it.
 
@@ -82,7 +82,7 @@ class SimNode(Node):
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
         declare(self, "environment", "env1", "a name in config/environments or a YAML path")
         declare(self, "gui", False, "true or false")
-        from ltl_locomotion.plan_conversion import GAITS
+        from qp_controller.gait.conversion import GAITS
 
         self._gait = declare(self, "gait", "as_planned", f"one of {', '.join(GAITS)}, as controller_node's gait",
                              rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
@@ -210,12 +210,16 @@ class SimNode(Node):
         controller's business: nothing is moved during a run.
         """
         from ltl_locomotion.config_paths import resolve_environment
-        from ltl_locomotion.plan_conversion import PlanConversionError, first_plan_from_messages
+        from qp_controller.gait.conversion import PlanConversionError, first_plan_from_messages
+        from qp_controller.gait.robot_paced import RobotFootholds
         from ltl_locomotion.walk import standing_posture
         from ltl_planner.environment.environment import Environment
         from qp_controller.robot_model import load_robot_model
 
-        terrain = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value))).terrain
+        environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
+        terrain = environment.terrain
+        # The same foothold model controller_node converts with: both stand the robot on the same contacts.
+        footholds = RobotFootholds(environment)
 
         self.get_logger().info("waiting for a plan on /plan/footsteps and /plan/com_trajectory")
         footsteps = com = None
@@ -229,7 +233,7 @@ class SimNode(Node):
             if footsteps is None or com is None or footsteps.header.stamp != com.header.stamp:
                 continue
             try:
-                plan = first_plan_from_messages(footsteps, com, self._gait, terrain.height_scalar)
+                plan = first_plan_from_messages(footsteps, com, self._gait, terrain.height_scalar, footholds=footholds)
             except PlanConversionError as error:
                 self.get_logger().error(f"ignoring the plan for {footsteps.task!r}: {error}")
                 footsteps = com = None

@@ -22,26 +22,30 @@ p_0's touchdown comes as long before the apex over it as p_1's does before the a
 ``start_contact_xy`` is the inverse of the foot placement: the planner's contact point p_0 for a
 foot standing at a given point.
 
-Gaits (``first_plan_from_messages``, the ``gait`` parameter of sim_node and controller_node): a
-plan received while standing is walked ``as_planned`` (walking_plan_from_messages: the planner's
-steps, times and c(t)) or ``robot_paced`` (ltl_locomotion.robot_paced.robot_paced_plan, the
-function ``ltl_walk env1`` uses: the planner's contact path in 0.4 s robot steps, CoM reference the
-LIP of those footsteps). Both nodes call the same function, so the simulator stands the robot on
-the initial contacts the controller walks from. A replacement plan mid-walk is always converted by
-replacement_plan_from_messages (as planned, from the boundary), whatever the gait.
+Gaits (the ``gait`` parameter of sim_node and controller_node): a plan is walked ``as_planned``
+(walking_plan_from_messages: the planner's steps, times and c(t)) or ``robot_paced``
+(qp_controller.gait.robot_paced.robot_paced_plan, the function ``ltl_walk env1`` uses: the
+planner's contact path in 0.4 s robot steps, CoM reference the LIP of those footsteps). One
+gait serves the whole walk: the first plan (first_plan_from_messages, called by both nodes, so the
+simulator stands the robot on the initial contacts the controller walks from) and every
+replacement mid-walk (replacement_plan_from_messages with the same ``gait``).
+
+Pure (no ROS imports): the messages are read through their fields only.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from ltl_locomotion.exceptions import LtlLocomotionError
+from qp_controller.controller_config import FOOT_RADIUS_M
+from qp_controller.exceptions import PlanConversionError, PlanError
+from qp_controller.gait.robot_paced import RobotFootholds, model_paced_plan, robot_paced_plan
+from qp_controller.lip_plan import _com_samples
+from qp_controller.plan import Footstep, WalkingPlan
 
 LEFT = 0
 RIGHT = 1
 _FOOT_NAMES = {LEFT: "left_foot", RIGHT: "right_foot"}
-# The foot sphere centre stands this high above the terrain (the URDF's foot radius) [m].
-FOOT_RADIUS_M = 0.01
 
 
 # The conversions of a plan received while standing (the ``gait`` parameter) [-].
@@ -51,10 +55,6 @@ GAITS = (ROBOT_PACED, AS_PLANNED)
 # A standing robot's measured CoM is this close to where its plan's standing posture puts it [m]
 # (the two gaits put it 0.05 m apart in height on env1: robot-paced walks 0.70 m, the planner 0.65 m).
 STANDING_COM_TOLERANCE_M = 0.02
-
-
-class PlanConversionError(LtlLocomotionError):
-    """The planner's messages cannot become a WalkingPlan; names the field and the fix."""
 
 
 @dataclass(frozen=True)
@@ -78,10 +78,6 @@ def walking_plan_from_messages(
         PlanConversionError: fewer than two footsteps, feet that do not alternate, no CoM samples,
             or messages of different tasks.
     """
-    from qp_controller.exceptions import PlanError
-    from qp_controller.lip_plan import _com_samples
-    from qp_controller.plan import Footstep, WalkingPlan
-
     steps = list(footstep_plan.footsteps)
     _check_pair(footstep_plan, com_trajectory)
     offset_s = settings.initial_double_support_s
@@ -105,27 +101,34 @@ def walking_plan_from_messages(
 
 
 def first_plan_from_messages(footstep_plan, com_trajectory, gait: str, terrain_height_m,
-                             settings: ConversionSettings = ConversionSettings()):
+                             settings: ConversionSettings = ConversionSettings(), footholds: RobotFootholds | None = None):
     """WalkingPlan of a plan received while standing, for ``gait`` (module docstring).
 
     ``terrain_height_m(x, y)`` [m]: the terrain the robot walks on (the robot-paced footholds stand
     flat on it; the as-planned conversion keeps feedback-moved footholds on the planned level).
+    ``footholds``: the robot's foothold model on this world; given, the robot-paced conversion
+    walks the robot contacts the planner checked with it (robot_paced.model_paced_plan).
 
     Raises:
         PlanConversionError: ``gait`` not in GAITS, or the messages as walking_plan_from_messages.
     """
     if gait == AS_PLANNED:
         return walking_plan_from_messages(footstep_plan, com_trajectory, settings, terrain_height_m)
+    return _robot_paced_from_messages(footstep_plan, com_trajectory, gait, terrain_height_m, settings, None, footholds)
+
+
+def _robot_paced_from_messages(footstep_plan, com_trajectory, gait: str, terrain_height_m, settings, other_foot,
+                               footholds: RobotFootholds | None):
     if gait != ROBOT_PACED:
         raise PlanConversionError(f"gait = {gait!r} is not one of {', '.join(GAITS)}; fix the gait parameter")
-    from ltl_locomotion.robot_paced import robot_paced_plan
-    from qp_controller.exceptions import PlanError
-
     _check_pair(footstep_plan, com_trajectory)
     steps = footstep_plan.footsteps
     points = [(s.position.x, s.position.y, s.position.z, s.heading_rad) for s in steps]
     try:
-        return robot_paced_plan(points, foot_name(steps[0].foot), terrain_height_m, step_width_m=settings.step_width_m)
+        if footholds is not None:
+            return model_paced_plan(points, foot_name(steps[0].foot), footholds, replacing_from=other_foot)
+        return robot_paced_plan(points, foot_name(steps[0].foot), terrain_height_m, step_width_m=settings.step_width_m,
+                                replacing_from=other_foot)
     except PlanError as error:
         raise PlanConversionError(f"the robot-paced footsteps are not a walk the controller can track: {error}") from error
 
@@ -142,8 +145,6 @@ def _later_footsteps(steps, settings: ConversionSettings, offset_s: float) -> li
     """Footsteps of the planner's p_1 .. p_K; p_k touches down at zeta_{k-1} (+ ``offset_s``): in the
     prismatic-pendulum primitive the stance switches to p_k then (the same reading as
     ltl_locomotion.walk_env1)."""
-    from qp_controller.plan import Footstep
-
     return [
         Footstep(_FOOT_NAMES[int(step.foot)], _foot_position(step, int(step.foot), settings),
                  float(step.heading_rad), offset_s + float(steps[k - 1].switch_time_s))
@@ -203,19 +204,22 @@ def initial_stance_position(footstep_plan, settings: ConversionSettings = Conver
 
 def replacement_plan_from_messages(
     footstep_plan, com_trajectory, other_foot_position_in_world, settings: ConversionSettings = ConversionSettings(),
-    terrain_height_m=None,
+    terrain_height_m=None, gait: str = AS_PLANNED, footholds: RobotFootholds | None = None,
 ):
-    """WalkingPlan that takes over a walk at the touchdown of p_0 (module docstring).
+    """WalkingPlan that takes over a walk at the touchdown of p_0 (module docstring), in ``gait``
+    (the walk's gait: robot-paced plans are replaced by robot-paced plans).
 
     ``other_foot_position_in_world``: sphere centre of the foot that is not p_0's, on the ground
-    at that touchdown [m]. ``terrain_height_m`` as in walking_plan_from_messages.
+    at that touchdown [m]. ``terrain_height_m`` as in walking_plan_from_messages (needed for
+    robot_paced); ``footholds`` as in first_plan_from_messages.
 
     Raises:
-        PlanConversionError: as walking_plan_from_messages.
+        PlanConversionError: as walking_plan_from_messages, or ``gait`` not in GAITS.
     """
-    from qp_controller.exceptions import PlanError
-    from qp_controller.plan import Footstep, WalkingPlan
-
+    if gait != AS_PLANNED:
+        other = np.array(other_foot_position_in_world, dtype=float).reshape(3)
+        return _robot_paced_from_messages(footstep_plan, com_trajectory, gait, terrain_height_m, settings, other,
+                                          footholds)
     steps = list(footstep_plan.footsteps)
     _check_pair(footstep_plan, com_trajectory)
     first = steps[0]

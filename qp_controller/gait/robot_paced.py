@@ -1,8 +1,8 @@
 """The robot-paced gait: the planner's contact path p_0 .. p_K walked in this robot's own steps.
 
 Pure (no ROS); one function, ``robot_paced_plan``, serves ``ltl_walk env1``
-(ltl_locomotion.walk_env1, from a PlanResult) and the graph (ltl_locomotion.plan_conversion, from
-/plan/footsteps), so both walk the same plan the same way.
+(ltl_locomotion.walk_env1, from a PlanResult) and the graph (qp_controller.gait.conversion, from
+/plan/footsteps: the first plan and the replacements mid-walk), so every plan is walked the same way.
 
 The planner's primitive (Sec. V) makes 0.4-0.6 m steps with 0.65 s single supports and turns
 0.3 rad per step for up to 14 steps in a row; with a point foot that amplifies a 1 cm prediction
@@ -14,12 +14,22 @@ of those footsteps (qp_controller.lip_plan).
 
 import numpy as np
 
+from dataclasses import dataclass
+
+from ltl_planner.environment.footholds import (
+    FootholdModel,
+    changes_level,
+    foot_position_in_world,
+    foothold_admissible,
+    lateral_separation_check,
+    plan_contacts,
+)
+from qp_controller.controller_config import FOOT_RADIUS_M, ControllerConfig
+from qp_controller.exceptions import PlanError
+from qp_controller.foot_placement import search_admissible
 from qp_controller.lip_plan import _com_samples
 from qp_controller.plan import FEET, Footstep, WalkingPlan
-from qp_controller.walking_controller import ControllerConfig
 
-# The foot sphere centre stands this high above the terrain (the URDF's foot radius) [m].
-FOOT_RADIUS_M = 0.01
 INITIAL_DOUBLE_SUPPORT_S = 0.5
 # Lateral distance between the feet [m] (the robot's hips are 0.2 m apart).
 PACED_STEP_WIDTH_M = 0.2
@@ -36,10 +46,79 @@ ROBOT_PACED_CONTROLLER_CONFIG = ControllerConfig(com_level_anticipation=0.6, swi
 _STAIR_SPLITS = (0.5, 0.4, 0.6, 0.35, 0.65, 0.3, 0.7)
 
 
+@dataclass(frozen=True)
+class RobotFootholds:
+    """The robot's foothold model on one world: ``environment`` (ltl_planner Environment) and
+    ``model`` (ltl_planner.environment.footholds.FootholdModel), the pair the planner checks with."""
+
+    environment: object
+    model: FootholdModel = FootholdModel()
+
+    def admissible(self, x_m: float, y_m: float, level_m: float) -> bool:
+        """Whether a foot may stand at (x, y) on the level ``level_m`` [m] (footholds.foothold_admissible)."""
+        return foothold_admissible(self.environment, (x_m, y_m), level_m, self.model).ok
+
+
+# Around a planned foothold the model rejects, the conversion looks this far for one it accepts [m].
+FOOTHOLD_SEARCH_RADIUS_M = 0.15
+
+
+def model_paced_plan(
+    contact_points, first_foot: str, footholds: RobotFootholds, step_duration_s: float = 0.4,
+    level_change_step_s: float = 0.45, com_height_m: float = PACED_COM_HEIGHT_M,
+    replacing_from: np.ndarray | None = None,
+) -> WalkingPlan:
+    """robot_paced_plan with the robot's foothold model: the robot contacts are the ones the
+    planner checked (footholds.plan_contacts: the midpoint and the end of a step on one level, the
+    end only of a level change), each foot at footholds.foot_position_in_world on its contact's
+    level. A foot the model rejects (a plan made without the model) is moved to the nearest point
+    it accepts that keeps the lateral separation from the stance foot (along the heading first,
+    then sideways, up to FOOTHOLD_SEARCH_RADIUS_M), else kept; the plan carries the model so the
+    controller's step adaptation keeps its footholds admissible too. Arguments as robot_paced_plan's.
+    """
+    points = [tuple(float(v) for v in np.asarray(p, dtype=float).reshape(4)) for p in contact_points]
+    if len(points) < 2:
+        raise PlanError(f"{len(points)} contact points; a robot-paced walk needs p_0 and at least one step")
+    model = footholds.model
+    contacts = plan_contacts(points)
+
+    def side_of(foot: str) -> int:
+        return 1 if foot == FEET[0] else -1
+
+    def foot_xyz(contact, foot: str, stance_xy=None) -> np.ndarray:
+        xy = np.array(foot_position_in_world((contact.x, contact.y), contact.heading, side_of(foot), model))
+
+        def ok(candidate: np.ndarray) -> bool:
+            if not footholds.admissible(float(candidate[0]), float(candidate[1]), contact.z):
+                return False
+            return stance_xy is None or lateral_separation_check(stance_xy, candidate, contact.heading, side_of(foot),
+                                                                 model).ok
+
+        found = search_admissible(xy, contact.heading, ok, FOOTHOLD_SEARCH_RADIUS_M)
+        if found is not None:
+            xy = found
+        return np.array([xy[0], xy[1], contact.z + model.foot_radius_m])
+
+    other = FEET[1] if first_foot == FEET[0] else FEET[0]
+    c0 = contacts[0]
+    time_s = INITIAL_DOUBLE_SUPPORT_S if replacing_from is None else 0.0
+    other_xyz = foot_xyz(c0, other) if replacing_from is None else np.array(replacing_from, dtype=float).reshape(3)
+    footsteps = [Footstep(other, other_xyz, c0.heading, 0.0), Footstep(first_foot, foot_xyz(c0, first_foot), c0.heading, time_s)]
+    for previous, contact in zip(contacts[:-1], contacts[1:]):
+        foot = FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0]
+        time_s += level_change_step_s if changes_level(previous, contact) else step_duration_s
+        stance_xy = footsteps[-1].position_in_world[:2]
+        footsteps.append(Footstep(foot, foot_xyz(contact, foot, stance_xy), contact.heading, time_s))
+    height = footholds.environment.terrain.height_scalar
+    return WalkingPlan(tuple(footsteps), _com_rising_with_steps(_com_samples(footsteps, com_height_m), footsteps),
+                       com_height_m=com_height_m, terrain_height_m=height, foothold_admissible=footholds.admissible)
+
+
 def robot_paced_plan(
     contact_points, first_foot: str, terrain_height_m, sub_steps: int = 2, step_duration_s: float = 0.4,
     level_change_step_s: float = 0.45, step_width_m: float = PACED_STEP_WIDTH_M,
     com_height_m: float = PACED_COM_HEIGHT_M, edge_margin_m: float = 0.06,
+    replacing_from: np.ndarray | None = None,
 ) -> WalkingPlan:
     """WalkingPlan that walks the planner's contact path at this robot's pace.
 
@@ -48,6 +127,10 @@ def robot_paced_plan(
         first_foot: the foot on p_0 ("left_foot" or "right_foot"); it touches down at the end of
             the initial double support, the other foot stands beside it from t = 0.
         terrain_height_m: ``(x, y) -> height`` [m] of the terrain the robot walks on.
+        replacing_from: for a plan that replaces another mid-walk at the touchdown of p_0's foot
+            (qp_controller.plan_replacement), the other foot's sphere centre where it stands [m]:
+            both initial contacts are at t = 0 (no initial double support), the other foot where it is.
+            None: a walk from standing, both feet beside p_0.
 
     Every planner step on one level is split into ``sub_steps`` steps along the straight segment
     p_{k-1} -> p_k (heading change split alike), each ``step_duration_s`` long, so the robot visits
@@ -61,9 +144,7 @@ def robot_paced_plan(
     height = terrain_height_m
     points = [np.array(p, dtype=float).reshape(4) for p in contact_points]
     if len(points) < 2:
-        from ltl_locomotion.exceptions import LtlLocomotionError  # noqa: PLC0415
-
-        raise LtlLocomotionError(f"{len(points)} contact points; a robot-paced walk needs p_0 and at least one step")
+        raise PlanError(f"{len(points)} contact points; a robot-paced walk needs p_0 and at least one step")
     half = 0.5 * step_width_m
     line = [(points[0][:3], float(points[0][3]), 0.0)]
     for k in range(1, len(points)):
@@ -105,9 +186,9 @@ def robot_paced_plan(
 
     other = FEET[1] if first_foot == FEET[0] else FEET[0]
     xyz0, h0, _ = line[0]
-    footsteps = [Footstep(other, foot_xyz(xyz0, h0, other), h0, 0.0),
-                 Footstep(first_foot, foot_xyz(xyz0, h0, first_foot), h0, INITIAL_DOUBLE_SUPPORT_S)]
-    time_s = INITIAL_DOUBLE_SUPPORT_S
+    time_s = INITIAL_DOUBLE_SUPPORT_S if replacing_from is None else 0.0
+    other_xyz = foot_xyz(xyz0, h0, other) if replacing_from is None else np.array(replacing_from, dtype=float).reshape(3)
+    footsteps = [Footstep(other, other_xyz, h0, 0.0), Footstep(first_foot, foot_xyz(xyz0, h0, first_foot), h0, time_s)]
     for (previous, _, _), (xyz, heading, duration) in zip(line[:-1], line[1:]):
         foot = FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0]
         time_s += duration

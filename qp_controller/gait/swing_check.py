@@ -4,11 +4,10 @@ Each step's reference is built by qp_controller.gait.step_swing.StepSwing, as th
 builds it, towards the plan's own foothold (no feedback) and sampled over the whole swing. Two
 clearances of the foot sphere's bottom are measured:
 
-- ``min_clearance_m``: above the highest terrain within the padded radius (foot and shank, the
-  swing settings' pad_m) where that terrain is higher than the lower end's level (a riser, the
-  edge stepped off), over the samples at least pad_m from both ends of the step (near its ends
-  the foot leaves or reaches its own level, which is not an obstacle); inf for a step with no
-  such terrain (flat ground);
+- ``min_clearance_m``: above the highest terrain across the swing's band (the swing settings'
+  pad_m to either side of the path at the foot: foot and shank) that stands higher than the level
+  the foot is leaving (while it rises and holds) or reaching (while it descends): a riser, a side
+  wall, the edge stepped off; inf for a step with no such terrain (flat ground);
 - ``min_foot_clearance_m``: above the terrain under the sphere itself, over the whole swing
   (negative: the reference goes through the terrain).
 """
@@ -25,6 +24,8 @@ from qp_controller.swing_trajectory import SwingTerrainSettings, padded_terrain_
 
 # Terrain within this of a level counts as that level [m].
 LEVEL_TOLERANCE_M = 0.005
+# Probes across the band, in units of pad_m from the path (as the swing's own terrain profile).
+BAND_WEIGHTS = (-1.0, -0.5, 0.0, 0.5, 1.0)
 
 
 @dataclass(frozen=True)
@@ -59,17 +60,19 @@ def check_swing_clearance(
         target[2] -= config.touchdown_sink_m
         duration_s = steps[index].touchdown_time_s - steps[index - 1].touchdown_time_s
         swing = StepSwing(config, plan.terrain_height_m, start, target)
-        lower_m = min(start[2], target[2]) - FOOT_RADIUS_M
+        direction = (target - start)[:2]
+        length = float(np.linalg.norm(direction))
+        across = np.array([-direction[1], direction[0]]) / length if length > 0.0 else np.zeros(2)
         best, best_phase, foot_best = np.inf, 0.0, np.inf
         for phase in np.linspace(0.0, 1.0, samples_per_step + 1):
             x, y, z = swing.sample(target, phase * duration_s, duration_s).position_in_world
             bottom = z - FOOT_RADIUS_M
             foot_best = min(foot_best, bottom - padded_terrain_height_m(terrain, x, y, FOOT_RADIUS_M))
-            if min(np.hypot(x - start[0], y - start[1]), np.hypot(x - target[0], y - target[1])) < pad_m:
-                continue
-            highest = padded_terrain_height_m(terrain, x, y, pad_m)
-            clearance = bottom - highest
-            if highest > lower_m + LEVEL_TOLERANCE_M and clearance < best:
-                best, best_phase = clearance, float(phase)
+            descending = phase >= swing.shape.descent_start_phase
+            level_m = (target[2] if descending else start[2]) - FOOT_RADIUS_M
+            highest = max(terrain(float(x + w * pad_m * across[0]), float(y + w * pad_m * across[1]))
+                          for w in BAND_WEIGHTS)
+            if highest > level_m + LEVEL_TOLERANCE_M and bottom - highest < best:
+                best, best_phase = bottom - highest, float(phase)
         results.append(SwingClearance(index, steps[index].foot, float(best), best_phase, float(foot_best)))
     return tuple(results)

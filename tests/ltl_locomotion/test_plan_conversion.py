@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from builtin_interfaces.msg import Time
 
-from ltl_locomotion.plan_conversion import (
+from qp_controller.gait.conversion import (
     LEFT,
     RIGHT,
     ConversionSettings,
@@ -89,3 +89,26 @@ def test_a_foot_value_that_is_neither_left_nor_right_is_named(boundary_plan):
             initial_stance_position(footsteps)
     finally:
         footsteps.footsteps[0].foot = saved
+
+
+def test_a_robot_paced_walk_is_replaced_by_the_same_robot_paced_conversion(boundary_plan):
+    from ltl_planner.environment.environment import Environment
+    from qp_controller.gait.conversion import ROBOT_PACED, first_plan_from_messages
+    from qp_controller.gait.robot_paced import INITIAL_DOUBLE_SUPPORT_S
+
+    footsteps, com = boundary_plan
+    height = Environment.from_yaml(WORLD).terrain.height_scalar
+    plan = replacement_plan_from_messages(footsteps, com, OTHER_FOOT, terrain_height_m=height, gait=ROBOT_PACED)
+    standing = first_plan_from_messages(footsteps, com, ROBOT_PACED, height)
+    foot, position = initial_stance_position(footsteps)
+    # From the boundary's feet, without a stop: the other foot where it stands, p_0's foot at t = 0.
+    assert [f.foot for f in plan.footsteps[:2]] == ["left_foot", foot]
+    np.testing.assert_allclose(plan.footsteps[0].position_in_world, OTHER_FOOT)
+    np.testing.assert_allclose(plan.footsteps[1].position_in_world, position)
+    assert plan.footsteps[0].touchdown_time_s == plan.footsteps[1].touchdown_time_s == 0.0
+    # Then the very steps the same plan walked from standing takes, earlier by its initial double support.
+    assert plan.step_count == standing.step_count
+    for ours, theirs in zip(plan.footsteps[2:], standing.footsteps[2:]):
+        assert ours.foot == theirs.foot
+        np.testing.assert_array_equal(ours.position_in_world, theirs.position_in_world)
+        assert ours.touchdown_time_s == pytest.approx(theirs.touchdown_time_s - INITIAL_DOUBLE_SUPPORT_S)

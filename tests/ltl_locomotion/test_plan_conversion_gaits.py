@@ -6,7 +6,7 @@ import pytest
 from builtin_interfaces.msg import Time
 
 from ltl_locomotion.config_paths import resolve_environment
-from ltl_locomotion.plan_conversion import (
+from qp_controller.gait.conversion import (
     AS_PLANNED,
     GAITS,
     ROBOT_PACED,

@@ -8,7 +8,7 @@ import pytest
 from builtin_interfaces.msg import Time
 from visualization_msgs.msg import Marker
 
-from ltl_locomotion.plan_conversion import ConversionSettings, PlanConversionError, walking_plan_from_messages
+from qp_controller.gait.conversion import ConversionSettings, PlanConversionError, walking_plan_from_messages
 from ltl_planner import messages
 from ltl_planner.environment_markers import environment_markers, load_environment
 from ltl_planner.plan_outcome import REJECTED, PlanOutcome

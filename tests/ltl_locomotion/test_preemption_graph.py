@@ -92,7 +92,7 @@ def preempted_run(tmp_path_factory):
     bag = tmp_path_factory.mktemp("preemption") / "run.mcap"
     domain_id = private_domain_id(90)
     # Task 1 is walked as planned (the gait this test's boundaries and switch were measured with);
-    # the replacement is converted as planned whatever the gait (plan_conversion).
+    # the replacement is converted in the walk's gait too (qp_controller.gait.conversion).
     process = launcher(["--env", TEST_WORLD, "--record", str(bag), "--param", f"sim_node.max_ticks:={MAX_TICKS}",
                         "--param", f"sim_node.gait:={GAIT}", "--param", f"controller_node.gait:={GAIT}"],
                        domain_id)

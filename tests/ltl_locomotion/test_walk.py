@@ -23,7 +23,7 @@ def test_stairs4_climbs_all_four_stairs_without_falling():
 def test_env1_paced_footholds_stand_flat_and_the_com_rises_with_the_stair():
     import numpy as np
 
-    from ltl_locomotion.robot_paced import _com_rising_with_steps, _flat_at
+    from qp_controller.gait.robot_paced import _com_rising_with_steps, _flat_at
     from qp_controller.plan import Footstep
 
     # A 0.15 m tread for x >= 1.0.

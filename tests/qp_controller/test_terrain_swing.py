@@ -1,7 +1,5 @@
 """Terrain-aware swing (qp_controller.gait.step_swing) and the offline swing check."""
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
@@ -40,11 +38,13 @@ def test_next_to_a_riser_the_foot_lifts_before_it_moves_and_clears_the_tread_by_
     # Lift-off 9.5 cm before the riser, landing on the tread.
     start, target = np.array([0.905, 0.1, 0.01]), np.array([1.25, 0.1, 0.16])
     swing = StepSwing(config, stair_up, start, target)
-    assert swing.shape.horizontal_start_phase == settings.late_start_phase
+    assert 0.0 < swing.shape.horizontal_start_phase <= settings.late_start_phase
+    # Far from the riser it moves at once.
+    assert StepSwing(config, stair_up, np.array([0.6, 0.1, 0.01]), target).shape.horizontal_start_phase == 0.0
     assert swing.shape.apex_z_in_world_m >= 0.15 + FOOT_RADIUS_M + settings.apex_margin_m
-    early = swing.sample(target, 0.2 * 0.45, 0.45)
+    early = swing.sample(target, swing.shape.horizontal_start_phase * 0.45, 0.45)
     assert early.position_in_world[:2] == pytest.approx(start[:2])
-    assert early.position_in_world[2] > start[2] + 0.05
+    assert early.position_in_world[2] > start[2] + 0.02
     # At the riser the foot sphere's bottom is above the tread.
     for phase in np.linspace(0.0, 1.0, 201):
         x, _, z = swing.sample(target, phase * 0.45, 0.45).position_in_world
@@ -59,8 +59,9 @@ def test_stepping_down_the_foot_stays_high_until_it_is_past_the_edge():
     swing = StepSwing(config, stair_down, start, target)
     descent = swing.shape.descent_start_phase
     x_at_descent = swing.sample(target, descent * 0.45, 0.45).position_in_world[0]
-    assert x_at_descent >= 1.0 + settings.pad_m + settings.descent_past_m - settings.sample_spacing_m
-    assert descent <= settings.max_descent_phase
+    assert x_at_descent >= 1.0 + settings.descent_past_m - settings.sample_spacing_m
+    # No later than 85 % of the path: the descent keeps some time (here 0.8 of the path is enough).
+    assert x_at_descent <= start[0] + settings.max_descent_progress * (target[0] - start[0]) + 1e-9
     landing = swing.sample(target, 0.45, 0.45)
     assert landing.position_in_world == pytest.approx(target)
 
@@ -102,12 +103,3 @@ def test_every_swing_of_the_shipped_walks_clears_the_terrain(name):
     worst = min(clearances, key=lambda c: c.min_clearance_m)
     assert worst.min_clearance_m >= 0.04, worst
     assert min(c.min_foot_clearance_m for c in clearances) >= -1e-9
-
-
-def test_without_terrain_settings_the_check_reports_the_old_swing_on_stairs4():
-    from ltl_locomotion.walk import build_scenario
-
-    scenario = build_scenario("stairs4")
-    clearances = check_swing_clearance(scenario.plan, replace(ControllerConfig(), swing_terrain=None),
-                                       scenario.terrain.height_at)
-    assert min(c.min_clearance_m for c in clearances) < 0.0
