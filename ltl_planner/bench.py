@@ -8,6 +8,12 @@ budget) on feasible cases, and the uniform-cost search on the same lattice for e
 cost can be compared with the optimum. The baseline runs on the same compiled engine by default,
 so its ratios measure only what the algorithm changes (heuristic, duplicate detection), not the
 language.
+
+Then Table I again with the robot's foothold model (``plan(..., footholds=FootholdModel())``,
+ltl_planner/environment/footholds.py) on the worlds the robot walks: compiled engine, its lattice
+(planner.ROBOT_LATTICE), and every foothold of each plan re-checked with footholds.check_plan. The
+paper-faithful table plans env1/env2 on config/environments/env*_table1.yaml, the worlds it was
+measured on; env*.yaml have stairs widened for the robot's feet (docs/planner.md).
 """
 
 import argparse
@@ -20,9 +26,11 @@ import time
 from pathlib import Path
 
 from ltl_planner.environment import Environment
+from ltl_planner.environment.footholds import FootholdModel, check_plan
 from ltl_planner.planner import plan
 from ltl_planner.tasks import load_tasks
 from ltl_planner.config_files import resolve
+from ltl_planner.exceptions import PlannerUsageError
 
 # Table I of the paper: (cost, expanded nodes, planning time [s]); None = infeasible / not given.
 PAPER = {
@@ -48,6 +56,50 @@ def _timed_plan(*args, **kwargs):
     return result, time.process_time() - started
 
 
+def table1_world(env_name: str) -> str:
+    """The world file of the paper-faithful table: env*_table1.yaml where the robot's world differs."""
+    try:
+        return str(resolve(f"{env_name}_table1", "environments"))
+    except PlannerUsageError:
+        return str(resolve(env_name, "environments"))
+
+
+def robot_rows(env_names, tasks, timeout_s: float, python_engine: bool = False) -> list:
+    """Table I with the robot's foothold model on the shipped worlds (module docstring)."""
+    model = FootholdModel()
+    rows = []
+    for env_name in env_names:
+        env = Environment.from_yaml(resolve(env_name, "environments"))
+        for scenario in ("scn1", "scn2"):
+            for task in ("phi1", "phi2"):
+                result, cpu = _timed_plan(env, tasks[task], scenario=scenario, heuristic="levelset",
+                                          timeout_s=timeout_s, footholds=model)
+                row = {"env": env_name, "scenario": scenario, "task": task, "robot": _row(result, cpu)}
+                if result.status == "succeeded":
+                    row["robot"]["foothold_failures"] = len(check_plan(env, result.footsteps, model))
+                if python_engine:
+                    python, cpu = _timed_plan(env, tasks[task], scenario=scenario, heuristic="levelset",
+                                              timeout_s=timeout_s, engine="python", footholds=model)
+                    row["python_engine"] = _row(python, cpu)
+                    row["python_engine"]["same_search"] = (
+                        (python.status, python.cost, python.expanded_nodes, python.generated_nodes)
+                        == (result.status, result.cost, result.expanded_nodes, result.generated_nodes))
+                rows.append(row)
+                print(_robot_line(row), flush=True)
+    return rows
+
+
+def _robot_line(row) -> str:
+    o = row["robot"]
+    text = (f"robot footholds: {row['env']} {row['scenario']} {row['task']}: {o['status']} cost {_fmt(o['cost'])} "
+            f"expanded {o['expanded_nodes']} steps {o['steps']} time {o['planning_time_s']:.3f} s")
+    if "foothold_failures" in o:
+        text += f" foothold failures {o['foothold_failures']}"
+    if "python_engine" in row:
+        text += f" | python engine {'same search' if row['python_engine']['same_search'] else 'DIFFERENT'}"
+    return text
+
+
 def main(argv=None) -> int:
     """Run the table; prints it and writes the markdown and JSON files."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -65,11 +117,17 @@ def main(argv=None) -> int:
                         help="limit of the uniform-cost optimum runs on env1 [s]")
     parser.add_argument("--envs", default="env1,env2,env3")
     parser.add_argument("--skip-baseline", action="store_true")
+    parser.add_argument("--skip-paper", action="store_true",
+                        help="only the table with the robot's foothold model")
+    parser.add_argument("--skip-robot", action="store_true",
+                        help="only the paper-faithful table")
+    parser.add_argument("--robot-python-engine", action="store_true",
+                        help="re-run the robot table on the pure-Python engine too (minutes)")
     args = parser.parse_args(argv)
     tasks = load_tasks()
     rows = []
-    for env_name in args.envs.split(","):
-        env = Environment.from_yaml(resolve(env_name, "environments"))
+    for env_name in ([] if args.skip_paper else args.envs.split(",")):
+        env = Environment.from_yaml(table1_world(env_name))
         for scenario in ("scn1", "scn2"):
             for task in ("phi1", "phi2"):
                 ours, cpu = _timed_plan(env, tasks[task], scenario=scenario, heuristic="levelset",
@@ -99,6 +157,7 @@ def main(argv=None) -> int:
                     row["uniform_cost"] = _row(uniform)
                 rows.append(row)
                 print(_line(row), flush=True)
+    robot = [] if args.skip_robot else robot_rows(args.envs.split(","), tasks, args.timeout_s, args.robot_python_engine)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     meta = {"machine": platform.processor() or platform.machine(), "python": platform.python_version(),
@@ -106,11 +165,46 @@ def main(argv=None) -> int:
             "baseline_engine": args.baseline_engine,
             "load_average_1min_at_end": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
             "baseline_time_s": args.baseline_time_s}
-    (out / "table1.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1, default=str))
-    (out / "table1.md").write_text(_markdown(rows, meta))
+    (out / "table1.json").write_text(json.dumps({"meta": meta, "rows": rows, "robot_rows": robot}, indent=1,
+                                                default=str))
+    (out / "table1.md").write_text((_markdown(rows, meta) if rows else "# Table I re-measured\n\n")
+                                   + _robot_markdown(robot, meta))
     total = sum(r["ours"]["planning_time_s"] for r in rows)
-    print(f"total planning time of the {len(rows)} cases: {total:.2f} s")
+    print(f"total planning time of the {len(rows)} paper-faithful cases: {total:.2f} s")
+    if robot:
+        print(f"total planning time of the {len(robot)} cases with the robot's footholds: "
+              f"{sum(r['robot']['planning_time_s'] for r in robot):.2f} s")
     return 0
+
+
+def _robot_markdown(rows, meta) -> str:
+    if not rows:
+        return ""
+    model = FootholdModel()
+    lines = [
+        "## Table I with the robot's foothold model",
+        "",
+        f"Same run ({meta['date']}). `plan(..., footholds=FootholdModel())` on the worlds the robot walks "
+        f"(config/environments/env*.yaml; env1/env2 with widened stairs, docs/planner.md), compiled engine, "
+        f"lattice 0.2 m / 0.3 rad (planner.ROBOT_LATTICE). Model: step width {model.step_width_m} m, foot radius "
+        f"{model.foot_radius_m} m, level margin {model.level_margin_m} m, edge distance "
+        f"{model.step_down_base_m} + {model.step_down_per_drop} h, lateral separation "
+        f"{model.lateral_separation_min_m} m, obstacle clearance {model.obstacle_clearance_m} m. "
+        "Foothold failures: footholds.check_plan of the plan (0: every robot foothold admissible).",
+        "",
+        "| env | scn | task | status | cost | expanded | steps | time [s] | CPU [s] | foothold failures "
+        "| Python engine |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        o, py = row["robot"], row.get("python_engine")
+        py_text = "-" if py is None else ("same search" if py["same_search"] else "DIFFERENT")
+        lines.append(f"| {row['env']} | {row['scenario']} | {row['task']} | {o['status']} | {_fmt(o['cost'])} | "
+                     f"{o['expanded_nodes']} | {o['steps']} | {o['planning_time_s']:.3f} | {_fmt(o.get('cpu_time_s'))} "
+                     f"| {o.get('foothold_failures', '-')} | {py_text} |")
+    total = sum(r["robot"]["planning_time_s"] for r in rows)
+    lines += ["", f"Total planning time of the {len(rows)} cases with the robot's footholds: {total:.2f} s.", ""]
+    return "\n".join(lines)
 
 
 def _fmt(value, digits=3):

@@ -19,8 +19,15 @@ API (stable; extended, never renamed):
     check.ok, check.rule, check.distance_m, check.required_m, check.reason
     contacts = step_contacts(Contact(x, y, z, heading), Contact(...))  # the robot contacts of a planner step
     step_admissible(env, previous, from_contact, to_contact, model) -> FootholdCheck
+    previous_contact(before, from_contact) -> Contact   # the robot contact before from_contact
+    start_admissible(env, Contact(...), model) -> FootholdCheck     # both feet of p_0
+    lateral_separation_check(stance_xy, landing_xy, landing_heading_rad, landing_side, model)
+    swing_path_check(env, start_xy, end_xy, model)
+    plan_contacts(footsteps) -> [Contact]   # the robot contact line of p_0 .. p_K
     plan_footholds(footsteps) -> [(contact index, side, foot (x, y), level z, heading)]
     check_plan(env, footsteps, model) -> [FootholdCheck] of the failures (empty: every foothold admissible)
+    step_ok(foothold_map(env, model), previous, a, b) -> bool   # step_admissible(...).ok, no messages (search)
+    FOOTHOLD_FIELD_RULES[field] = (expected, minimum, maximum, hint)  # config ranges
 
 Rules of one foothold (foot centre f on the level of its contact, heights in world z):
     world_edge     f stays foot_radius_m + level_margin_m inside the world (outside is a drop).
