@@ -24,6 +24,13 @@ _TERMINAL_VAR = 1 << 30  # below every real variable in the order
 MAX_BDD_NODES = 2_000_000
 """Most BDD nodes one translation may create (about 200 MB of Python objects)."""
 
+# Cache and unique-table keys are ints packed from node ids (< 2^_SHIFT), not
+# tuples: ints are not tracked by the cyclic garbage collector, whose full passes
+# over millions of tuple keys took 20-40 ms at a time (a pause the time bound
+# could not see) and cost memory.
+_SHIFT = max(21, MAX_BDD_NODES.bit_length())
+_MASK = (1 << _SHIFT) - 1
+
 
 
 class BddManager:
@@ -65,7 +72,7 @@ class BddManager:
         """The unique node testing variable ``v`` (reduced: equal children collapse)."""
         if low == high:
             return low
-        key = (v, low, high)
+        key = (((v << _SHIFT) | low) << _SHIFT) | high
         u = self._unique.get(key)
         if u is None:
             u = len(self.var)
@@ -95,7 +102,7 @@ class BddManager:
             return h
         if g == TRUE and h == FALSE:
             return f
-        return self._ite_cache.get((f, g, h))
+        return self._ite_cache.get((((f << _SHIFT) | g) << _SHIFT) | h)
 
     def ite(self, f: int, g: int, h: int) -> int:
         """If-then-else ``(f & g) | (!f & h)`` (Bryant's apply), without recursion.
@@ -110,15 +117,20 @@ class BddManager:
         var, low, high = self.var, self.low, self.high
         cache = self._ite_cache
         unique = self._unique
-        root = (f, g, h)
+        root = (((f << _SHIFT) | g) << _SHIFT) | h
         stack = [root]
         steps = 0
         while stack:
+            # Every iteration counts, cache hits too: they are most of the work.
+            steps += 1
+            if steps >= CHECK_STRIDE:
+                steps = 0
+                self.check_deadline()
             key = stack[-1]
             if key in cache:
                 stack.pop()
                 continue
-            f, g, h = key
+            f, g, h = key >> (2 * _SHIFT), (key >> _SHIFT) & _MASK, key & _MASK
             vf, vg, vh = var[f], var[g], var[h]
             v = vf if vf < vg else vg
             if vh < v:
@@ -143,7 +155,8 @@ class BddManager:
             elif g0 == TRUE and h0 == FALSE:
                 r0 = f0
             else:
-                r0 = cache.get((f0, g0, h0))
+                k0 = (((f0 << _SHIFT) | g0) << _SHIFT) | h0
+                r0 = cache.get(k0)
             if f1 == TRUE or g1 == h1:
                 r1 = g1
             elif f1 == FALSE:
@@ -151,26 +164,22 @@ class BddManager:
             elif g1 == TRUE and h1 == FALSE:
                 r1 = f1
             else:
-                r1 = cache.get((f1, g1, h1))
+                k1 = (((f1 << _SHIFT) | g1) << _SHIFT) | h1
+                r1 = cache.get(k1)
             if r0 is None or r1 is None:
                 if r0 is None:
-                    stack.append((f0, g0, h0))
+                    stack.append(k0)
                 if r1 is None:
-                    stack.append((f1, g1, h1))
+                    stack.append(k1)
                 continue
             stack.pop()
             if r0 == r1:
                 cache[key] = r0
                 continue
-            node_key = (v, r0, r1)
-            u = unique.get(node_key)
+            u = unique.get((((v << _SHIFT) | r0) << _SHIFT) | r1)
             if u is None:
                 u = self.node(v, r0, r1)
             cache[key] = u
-            steps += 1
-            if steps >= CHECK_STRIDE:
-                steps = 0
-                self.check_deadline()
         self.charge(steps)
         return cache[root]
 

@@ -203,9 +203,13 @@ def _corpus(path: str, timeout_s: float, repeats: int) -> None:
         except TranslationLimitError as error:
             ours_text = f"limit:{error.quantity.split()[0]}"
         try:
-            seconds, mona = _cpu_median(
-                lambda: reference.mona_translate(formula, props, timeout_s), repeats)
-            mona_ms, mona_text = seconds * 1e3, str(mona.num_states - 1)
+            # The mona process's own CPU time (ltlf2dfa's encoding runs in this one).
+            runs = [reference.mona_translate(formula, props, timeout_s)]
+            while len(runs) < repeats and runs[-1].mona_cpu_seconds < 0.2:
+                runs.append(reference.mona_translate(formula, props, timeout_s))
+            mona = runs[-1]
+            mona_ms = statistics.median(r.mona_cpu_seconds for r in runs) * 1e3
+            mona_text = str(mona.num_states - 1)
         except ReferenceToolError as error:
             mona = None
             mona_text = "failed"

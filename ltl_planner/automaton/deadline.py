@@ -11,9 +11,10 @@ from dataclasses import dataclass, field
 
 from ltl_planner.automaton.exceptions import TranslationLimitError
 
-CHECK_STRIDE = 1024
-"""Units of work (tokens, nodes, BDD steps) between two clock reads in the hot loops:
-about 1 ms of Python; reading the clock every unit would cost more than the unit."""
+CHECK_STRIDE = 256
+"""Units of work (characters, nodes, BDD steps) between two clock reads in the hot loops:
+well under 1 ms of Python on a quiet machine (a clock read costs about 0.1 us, so
+the checks cost < 0.1 %); reading it every unit would cost more than the unit."""
 
 
 @dataclass

@@ -3,6 +3,7 @@ level sets Q_0 = Q_F, Q_{i+1} of Sec. V used by the A* heuristic."""
 
 from functools import cached_property
 
+from ltl_planner.automaton.deadline import Deadline
 from ltl_planner.automaton.exceptions import AutomatonUsageError, UnsatisfiableFormulaError
 from ltl_planner.automaton.transitions import DENSE_STEP_PROPOSITIONS, TransitionDiagram
 
@@ -12,6 +13,65 @@ MAX_TABLE_PROPOSITIONS = 16
 
 MAX_TABLE_ENTRIES = 1 << 22
 """Most entries (states x 2^|AP|) of :attr:`Dfa.table`, about 35 MB of tuples."""
+
+
+def compute_levels(transitions: TransitionDiagram, accepting: tuple,
+                   deadline: Deadline | None = None) -> tuple:
+    """Backward breadth-first search from Q_F: level i = fewest steps to Q_F (Sec. V).
+
+    Runs on the decision diagrams, not on successor lists (a state can have
+    exponentially many successors): a diagram node is labelled once, with the
+    smallest level of a state below it, and a state's level is one more than
+    its root's; linear in states + nodes."""
+    tr = transitions
+    num_states = tr.num_states
+    num_nodes = len(tr.node_var)
+    # Parents in the diagrams: for a node, the nodes above it and the states
+    # whose root it is; for a state, the same for the leaf that names it.
+    node_parents = [[] for _ in range(num_nodes)]
+    leaf_parents = [[] for _ in range(num_states)]
+    node_roots = [[] for _ in range(num_nodes)]
+    leaf_roots = [[] for _ in range(num_states)]
+    for r in range(num_nodes):
+        for child in (tr.node_low[r], tr.node_high[r]):
+            (leaf_parents[~child] if child < 0 else node_parents[child]).append(r)
+    for q, root in enumerate(tr.roots):
+        (leaf_roots[~root] if root < 0 else node_roots[root]).append(q)
+    levels = [None] * num_states
+    node_done = [False] * num_nodes
+    frontier = [q for q in range(num_states) if accepting[q]]
+    for q in frontier:
+        levels[q] = 0
+    level = 0
+    while frontier:
+        if deadline is not None:
+            deadline.check("the level sets")
+        level += 1
+        nxt = []
+        # Nodes that reach a state of the frontier, first reached now.
+        stack = []
+        for t in frontier:
+            for q in leaf_roots[t]:
+                if levels[q] is None:
+                    levels[q] = level
+                    nxt.append(q)
+            for r in leaf_parents[t]:
+                if not node_done[r]:
+                    node_done[r] = True
+                    stack.append(r)
+        while stack:
+            r = stack.pop()
+            for q in node_roots[r]:
+                if levels[q] is None:
+                    levels[q] = level
+                    nxt.append(q)
+            for parent in node_parents[r]:
+                if not node_done[parent]:
+                    node_done[parent] = True
+                    stack.append(parent)
+        frontier = nxt
+    return tuple(levels)
+
 
 class Dfa:
     """Minimal complete DFA over the letters 2^AP, with symbolic transitions.
@@ -31,7 +91,7 @@ class Dfa:
     """
 
     def __init__(self, formula: str, propositions: tuple, transitions: TransitionDiagram,
-                 accepting: tuple, initial: int = 0):
+                 accepting: tuple, initial: int = 0, levels: tuple | None = None):
         self.formula = formula
         self.propositions = tuple(propositions)
         self.transitions = transitions
@@ -39,7 +99,8 @@ class Dfa:
         self.num_states = transitions.num_states
         self._accepting = tuple(accepting)
         self._bit = {name: i for i, name in enumerate(self.propositions)}
-        self._levels = self._compute_levels()
+        # translate() computes them under its time bound and passes them in.
+        self._levels = levels if levels is not None else compute_levels(transitions, accepting)
         if not self._dense_step:
             # An instance attribute, so the dense case keeps its one-lookup method.
             self.step_mask = transitions.step
@@ -72,59 +133,6 @@ class Dfa:
                 "with dfa.guards() or dfa.transitions",
             )
         return tuple(tuple(row) for row in self.transitions.dense(n).tolist())
-
-    def _compute_levels(self) -> tuple:
-        """Backward breadth-first search from Q_F: level i = fewest steps to Q_F (Sec. V).
-
-        Runs on the decision diagrams, not on successor lists (a state can have
-        exponentially many successors): a diagram node is labelled once, with the
-        smallest level of a state below it, and a state's level is one more than
-        its root's; linear in states + nodes."""
-        tr = self.transitions
-        num_nodes = len(tr.node_var)
-        # Parents in the diagrams: for a node, the nodes above it and the states
-        # whose root it is; for a state, the same for the leaf that names it.
-        node_parents = [[] for _ in range(num_nodes)]
-        leaf_parents = [[] for _ in range(self.num_states)]
-        node_roots = [[] for _ in range(num_nodes)]
-        leaf_roots = [[] for _ in range(self.num_states)]
-        for r in range(num_nodes):
-            for child in (tr.node_low[r], tr.node_high[r]):
-                (leaf_parents[~child] if child < 0 else node_parents[child]).append(r)
-        for q, root in enumerate(tr.roots):
-            (leaf_roots[~root] if root < 0 else node_roots[root]).append(q)
-        levels = [None] * self.num_states
-        node_done = [False] * num_nodes
-        frontier = [q for q in range(self.num_states) if self._accepting[q]]
-        for q in frontier:
-            levels[q] = 0
-        level = 0
-        while frontier:
-            level += 1
-            nxt = []
-            # Nodes that reach a state of the frontier, first reached now.
-            stack = []
-            for t in frontier:
-                for q in leaf_roots[t]:
-                    if levels[q] is None:
-                        levels[q] = level
-                        nxt.append(q)
-                for r in leaf_parents[t]:
-                    if not node_done[r]:
-                        node_done[r] = True
-                        stack.append(r)
-            while stack:
-                r = stack.pop()
-                for q in node_roots[r]:
-                    if levels[q] is None:
-                        levels[q] = level
-                        nxt.append(q)
-                for parent in node_parents[r]:
-                    if not node_done[parent]:
-                        node_done[parent] = True
-                        stack.append(parent)
-            frontier = nxt
-        return tuple(levels)
 
     # -- stepping -------------------------------------------------------------
     def step_mask(self, q: int, mask: int) -> int:

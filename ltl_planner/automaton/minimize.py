@@ -17,8 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ltl_planner.automaton.deadline import Deadline
+from ltl_planner.automaton.deadline import CHECK_STRIDE, Deadline
 from ltl_planner.automaton.transitions import TransitionDiagram
+
+SMALL_AUTOMATON = 400
+"""Up to this many states + diagram nodes the refinement runs in plain Python."""
 
 
 @dataclass(frozen=True)
@@ -53,7 +56,8 @@ def _levels(node_var: np.ndarray, node_low: np.ndarray, node_high: np.ndarray) -
     return levels
 
 
-def _codes(block: np.ndarray, levels: list, num_nodes: int, record: bool) -> tuple:
+def _codes(block: np.ndarray, levels: list, num_nodes: int, record: bool,
+           deadline: Deadline) -> tuple:
     """Reduced-diagram codes of every inner node, with leaves replaced by ``block``.
 
     Codes below ``num_blocks`` are blocks (a node whose diagram reduces to a
@@ -67,6 +71,7 @@ def _codes(block: np.ndarray, levels: list, num_nodes: int, record: bool) -> tup
     next_code = num_blocks
     table = []
     for level in levels:
+        deadline.check("minimisation")
         c0 = np.where(level.low_is_leaf, block[level.low_state], code[level.low_node])
         c1 = np.where(level.high_is_leaf, block[level.high_state], code[level.high_node])
         same = c0 == c1
@@ -103,6 +108,8 @@ def minimize(roots: list, node_var: list, node_low: list, node_high: list, accep
         TransitionDiagram.relabelled) and a tuple of bools; the initial state
         is 0 (TransitionDiagram.canonical numbers the final automaton).
     """
+    if len(roots) + len(node_var) <= SMALL_AUTOMATON:
+        return _minimize_small(roots, node_var, node_low, node_high, accepting, deadline)
     root_refs = np.asarray(roots, dtype=np.int64)
     num_nodes = len(node_var)
     levels = _levels(np.asarray(node_var, dtype=np.int64), np.asarray(node_low, dtype=np.int64),
@@ -112,7 +119,7 @@ def minimize(roots: list, node_var: list, node_low: list, node_high: list, accep
     num_blocks = int(block.max()) + 1
     while True:
         deadline.check("minimisation")
-        code, _, _ = _codes(block, levels, num_nodes, record=False)
+        code, _, _ = _codes(block, levels, num_nodes, record=False, deadline=deadline)
         successor = _root_codes(root_refs, block, code)
         keys = block * (int(successor.max()) + 1) + successor
         _, refined = np.unique(keys, return_inverse=True)
@@ -122,24 +129,76 @@ def minimize(roots: list, node_var: list, node_low: list, node_high: list, accep
             break
         num_blocks = count
     deadline.check("minimisation")
-    code, table, radix = _codes(block, levels, num_nodes, record=True)
+    code, table, radix = _codes(block, levels, num_nodes, record=True, deadline=deadline)
     block_root = np.empty(num_blocks, dtype=np.int64)
     block_root[block] = _root_codes(root_refs, block, code)
     block_accepting = np.zeros(num_blocks, dtype=bool)
     block_accepting[block] = np.asarray(accepting, dtype=bool)
-    return _renumber(int(block[0]), block_root.tolist(), block_accepting.tolist(),
-                     num_blocks, table, radix, deadline)
-
-
-def _renumber(start: int, block_root: list, block_accepting: list, num_blocks: int,
-              table: list, radix: int, deadline: Deadline) -> tuple:
-    """The quotient automaton as a TransitionDiagram, the initial block as state 0."""
     var_of, low_of, high_of = {}, {}, {}
     for var, first, keys in table:
         for k, key in enumerate(keys.tolist()):
             c = first + k
             var_of[c] = var
             low_of[c], high_of[c] = divmod(key, radix)
+    return _renumber(int(block[0]), block_root.tolist(), block_accepting.tolist(),
+                     num_blocks, var_of, low_of, high_of, deadline)
+
+
+def _minimize_small(roots: list, node_var: list, node_low: list, node_high: list,
+                    accepting: list, deadline: Deadline) -> tuple:
+    """The same refinement in plain Python: below SMALL_AUTOMATON, numpy's per-call
+    overhead (some 40 calls a round) costs more than the work."""
+    order = sorted(range(len(node_var)), key=lambda r: -node_var[r])
+    first_of = {}
+    block = [first_of.setdefault(bool(a), len(first_of)) for a in accepting]
+    num_blocks = len(first_of)
+    while True:
+        deadline.check("minimisation")
+        code = [0] * len(node_var)
+        unique: dict = {}
+
+        def value(r: int) -> int:
+            return block[~r] if r < 0 else code[r]
+
+        for r in order:
+            c0, c1 = value(node_low[r]), value(node_high[r])
+            if c0 == c1:
+                code[r] = c0
+            else:
+                code[r] = unique.setdefault((node_var[r], c0, c1), num_blocks + len(unique))
+        signature: dict = {}
+        refined = [signature.setdefault((block[q], value(roots[q])), len(signature))
+                   for q in range(len(roots))]
+        stable = len(signature) == num_blocks
+        block, num_blocks = refined, len(signature)
+        if stable:
+            break
+    # One more pass with the final blocks defines the quotient's nodes.
+    code = [0] * len(node_var)
+    unique = {}
+    for r in order:
+        c0 = block[~node_low[r]] if node_low[r] < 0 else code[node_low[r]]
+        c1 = block[~node_high[r]] if node_high[r] < 0 else code[node_high[r]]
+        code[r] = c0 if c0 == c1 else unique.setdefault((node_var[r], c0, c1),
+                                                        num_blocks + len(unique))
+    var_of = {c: v for (v, _, _), c in unique.items()}
+    low_of = {c: c0 for (_, c0, _), c in unique.items()}
+    high_of = {c: c1 for (_, _, c1), c in unique.items()}
+    block_root = [0] * num_blocks
+    block_accepting = [False] * num_blocks
+    for q, root in enumerate(roots):
+        block_root[block[q]] = block[~root] if root < 0 else code[root]
+        block_accepting[block[q]] = bool(accepting[q])
+    return _renumber(block[0], block_root, block_accepting, num_blocks, var_of, low_of,
+                     high_of, deadline)
+
+
+def _renumber(start: int, block_root: list, block_accepting: list, num_blocks: int,
+              var_of: dict, low_of: dict, high_of: dict, deadline: Deadline) -> tuple:
+    """The quotient automaton as a TransitionDiagram, the initial block as state 0.
+
+    ``var_of``, ``low_of``, ``high_of``: the quotient's inner nodes by code (codes
+    below ``num_blocks`` are blocks, i.e. leaves; children have smaller codes)."""
     deadline.check("minimisation")
     # Every block is reachable (every explored state was); only the initial one's
     # number matters here, translate() numbers the final automaton canonically.
@@ -152,6 +211,8 @@ def _renumber(start: int, block_root: list, block_accepting: list, num_blocks: i
         c = stack.pop()
         if c in reachable:
             continue
+        if len(reachable) % CHECK_STRIDE == 0:
+            deadline.check("minimisation")
         reachable.add(c)
         for child in (low_of[c], high_of[c]):
             if child >= num_blocks and child not in reachable:

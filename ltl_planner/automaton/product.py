@@ -105,6 +105,10 @@ def product(first: Automaton, second: Automaton, op: str, formula: str, max_stat
             return result
         stack = [root]
         while stack:
+            work[0] += 1
+            if work[0] >= CHECK_STRIDE:
+                work[0] = 0
+                deadline.check("the product of sub-automata")
             key = stack[-1]
             if key in memo:
                 stack.pop()
@@ -128,10 +132,6 @@ def product(first: Automaton, second: Automaton, op: str, formula: str, max_stat
                     stack.append((a1, b1))
                 continue
             stack.pop()
-            work[0] += 1
-            if work[0] >= CHECK_STRIDE:
-                work[0] = 0
-                deadline.check("the product of sub-automata")
             if m0 == m1:
                 memo[key] = m0
                 continue

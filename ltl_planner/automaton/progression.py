@@ -98,14 +98,20 @@ class Progression:
         num_vars = self.nonempty_var + 1 + len(obligations)
         b = self.bdd
         nonempty = b.variable(self.nonempty_var)
+        self._care = self._implication_care_set(obligations)
+        care = self._care
+        # Every leaf of P is conjoined with the (valid) implication clauses, so every
+        # P(f) is P(f) & care: the successors are the same once canonical() conjoins
+        # care anyway, but the BDDs stay small where the clauses collapse them
+        # (p1 U (p2 U ... U pk): 2^k nodes without, k with).
         progressed = {}
         for node in nodes:
             b.charge(1)
             kind = node.kind
             if kind == LITERAL:
-                value = b.variable(bit[node.name], node.positive)
+                value = b.conj(b.variable(bit[node.name], node.positive), care)
             elif kind == TRUE_KIND:
-                value = TRUE
+                value = care
             elif kind == FALSE:
                 value = 0
             elif kind == AND:
@@ -117,16 +123,16 @@ class Progression:
                 for child in node.args:
                     value = b.disj(value, progressed[child.id])
             elif kind == NEXT_WEAK:
-                value = b.variable(self._var_of[node.args[0].id])
+                value = b.conj(b.variable(self._var_of[node.args[0].id]), care)
             elif kind == NEXT_STRONG:
-                value = b.conj(nonempty, b.variable(self._var_of[node.args[0].id]))
+                value = b.conj(b.conj(nonempty, b.variable(self._var_of[node.args[0].id])), care)
             elif kind == UNTIL:
                 f, g = node.args
                 pending = b.conj(nonempty, b.variable(self._var_of[node.id]))
                 value = b.disj(progressed[g.id], b.conj(progressed[f.id], pending))
             elif kind == RELEASE:
                 f, g = node.args
-                pending = b.variable(self._var_of[node.id])
+                pending = b.conj(b.variable(self._var_of[node.id]), care)
                 value = b.conj(progressed[g.id], b.disj(progressed[f.id], pending))
             else:
                 raise ValueError(f"Progression: node kind {kind!r} is not in NNF (id {node.id})")
@@ -139,7 +145,6 @@ class Progression:
         if len(self._substitution) != num_vars:
             raise ValueError("Progression: substitution does not cover every variable")
         self._compose_cache: dict = {}
-        self._care = self._implication_care_set(obligations)
         self._care_cache: dict = {}
         self.initial = self.canonical(b.conj(nonempty, b.variable(self._var_of[root.id])))
 
@@ -158,8 +163,9 @@ class Progression:
         checker = ImplicationChecker()
         for f_id, f in sorted(obligations.items()):
             for g_id, g in sorted(obligations.items()):
-                # One implication search can cost many rule applications.
-                b.charge(16)
+                # One implication search can cost many rule applications: a clock
+                # read per pair is cheap next to it.
+                b.check_deadline()
                 if f_id != g_id and checker.implies(f, g):
                     clause = b.disj(b.variable(self._var_of[f_id], False),
                                     b.variable(self._var_of[g_id]))

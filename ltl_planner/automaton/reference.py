@@ -203,10 +203,19 @@ def mona_translate(formula: str, propositions: tuple, timeout_s: float = 300.0) 
         start = time.perf_counter()
         children_before = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
-            # Same flags as ltlf2dfa's own invocation.
-            run = subprocess.run(["mona", "-q", "-u", "-w", path], capture_output=True,
-                                 text=True, timeout=timeout_s, check=False,
-                                 preexec_fn=_limit_memory)
+            # Same flags as ltlf2dfa's own invocation.  The cap through prlimit(1)
+            # where it exists: a preexec_fn forces a full fork of this (large)
+            # process, whose page-table teardown at exec was charged to the child
+            # and read as 100 ms of MONA's CPU on trivial formulas.
+            command = ["mona", "-q", "-u", "-w", path]
+            prlimit = shutil.which("prlimit")
+            if prlimit is not None:
+                run = subprocess.run([prlimit, f"--as={MONA_MEMORY_LIMIT_BYTES}", *command],
+                                     capture_output=True, text=True, timeout=timeout_s,
+                                     check=False)
+            else:
+                run = subprocess.run(command, capture_output=True, text=True,
+                                     timeout=timeout_s, check=False, preexec_fn=_limit_memory)
         except subprocess.TimeoutExpired as error:
             raise ReferenceToolError("mona", f"no answer within {timeout_s} s",
                                      "give a larger timeout_s") from error
@@ -245,23 +254,36 @@ class Comparison:
 def compare(dfa, mona: MonaDfa, traces: int = 1000, seed: int = 0) -> Comparison:
     """Exact language comparison on non-empty words, plus agreement on random traces.
 
-    The product of the two automata is explored over pairs of *cubes* (our
-    diagram paths against MONA's guards), so it needs no 2^|AP| letter scan.
+    The product of the two automata is explored symbolically: for each of MONA's
+    guard cubes, the leaves of our state's diagram that the cube's letters reach,
+    so it needs no 2^|AP| letter scan.
     """
-    ours = {}
+    tr = dfa.transitions
 
-    def our_cubes(q: int) -> list:
-        if q not in ours:
-            ours[q] = dfa.transitions.cubes(q)
-        return ours[q]
+    def our_targets(q: int, value: int, care: int) -> set:
+        # Leaves of q's diagram reachable by letters of the cube (value, care): a
+        # walk of the diagram, both branches where the cube leaves the bit free.
+        found = set()
+        seen = set()
+        stack = [tr.roots[q]]
+        while stack:
+            ref = stack.pop()
+            if ref < 0:
+                found.add(~ref)
+                continue
+            if ref in seen:
+                continue
+            seen.add(ref)
+            bit = 1 << tr.node_var[ref]
+            if care & bit:
+                stack.append(tr.node_high[ref] if value & bit else tr.node_low[ref])
+            else:
+                stack.append(tr.node_low[ref])
+                stack.append(tr.node_high[ref])
+        return found
 
     def successor_pairs(q: int, r: int) -> set:
-        pairs = set()
-        for t, v1, c1 in our_cubes(q):
-            for v2, c2, u in mona.cubes[r]:
-                if (v1 ^ v2) & c1 & c2 == 0:
-                    pairs.add((t, u))
-        return pairs
+        return {(t, u) for v2, c2, u in mona.cubes[r] for t in our_targets(q, v2, c2)}
 
     # Pairs reached by at least one letter: both must agree on acceptance.
     frontier = sorted(successor_pairs(dfa.initial, 1))

@@ -17,6 +17,8 @@ from functools import cached_property
 
 import numpy as np
 
+from ltl_planner.automaton.deadline import Deadline
+
 DENSE_STEP_PROPOSITIONS = 12
 """Up to this many propositions (and Dfa's MAX_TABLE_ENTRIES), ``Dfa.step_mask`` is one
 lookup in the dense table, as the planner's hot loop expects, and the renderings list
@@ -60,14 +62,18 @@ class TransitionDiagram:
             r = high[r] if mask >> var[r] & 1 else low[r]
         return ~r
 
-    @cached_property
-    def _first_letter_below(self) -> tuple:
+    def _first_letter_below(self, deadline: Deadline | None = None) -> tuple:
         """Per inner node, ``{t: smallest letter from the node to leaf t}`` (bits the
         paths do not test are 0).  Memoised per node, bottom-up: counting paths
-        instead would be exponential for a guard like a parity."""
+        instead would be exponential for a guard like a parity.  Computed once."""
+        cached = self.__dict__.get("_first_letter_cache")
+        if cached is not None:
+            return cached
         below: list = []
         var, low, high = self.node_var, self.node_low, self.node_high
         for r in range(len(var)):
+            if deadline is not None and r % 256 == 0:
+                deadline.check("numbering the states")
             result = {~low[r]: 0} if low[r] < 0 else dict(below[low[r]])
             bit = 1 << var[r]
             for t, mask in ({~high[r]: 0} if high[r] < 0 else below[high[r]]).items():
@@ -75,13 +81,15 @@ class TransitionDiagram:
                 if t not in result or mask < result[t]:
                     result[t] = mask
             below.append(result)
-        return tuple(below)
+        # A cache, not state: the diagram itself stays frozen.
+        self.__dict__["_first_letter_cache"] = tuple(below)
+        return self.__dict__["_first_letter_cache"]
 
-    def first_letters(self, q: int) -> list:
+    def first_letters(self, q: int, deadline: Deadline | None = None) -> list:
         """``[(t, mask)]``: each successor t of q with the smallest letter leading to it,
         sorted by that letter (the order in which a scan of the letters meets them)."""
         r = self.roots[q]
-        best = {~r: 0} if r < 0 else self._first_letter_below[r]
+        best = {~r: 0} if r < 0 else self._first_letter_below(deadline)[r]
         return sorted(best.items(), key=lambda item: item[1])
 
     @cached_property
@@ -144,37 +152,29 @@ class TransitionDiagram:
             inner = r >= 0
         return ~r
 
-    def letter_orders(self, num_bits: int) -> list:
-        """Per state, its successors in the order of the smallest letter leading to
-        them, from the dense rows (2**num_bits letters; small proposition sets)."""
-        orders = []
-        chunk = max(1, (1 << 20) >> num_bits)
-        for start in range(0, self.num_states, chunk):
-            rows = self._dense_rows(range(start, min(start + chunk, self.num_states)), num_bits)
-            for row in rows:
-                targets, first = np.unique(row, return_index=True)
-                orders.append(targets[np.argsort(first)].tolist())
-        return orders
-
-    def canonical(self, by_letters: int) -> tuple:
+    def canonical(self, by_letters: bool, deadline: Deadline | None = None) -> tuple:
         """``(diagram, old_of_new)``: states renumbered breadth-first from state 0, so
         that equal languages give equal numberings; ``old_of_new[k]`` is the old
         number of new state k.  Only for diagrams over letter bits.
 
         Args:
-            by_letters: the number of bits, to take the successors of a state in the
-                order of the smallest letter leading to them, as a scan of the dense
-                table meets them (costs 2**bits per state, in numpy); or 0, to take
-                them in :meth:`diagram_order` (costs the diagram's size).
+            by_letters: take the successors of a state in the order of the
+                smallest letter leading to them, as a scan of the dense table meets
+                them (:meth:`first_letters`: its cost grows with the number of
+                successors below each node); else in :meth:`diagram_order` (costs
+                the diagram's size).
+            deadline: checked every 256 states, if given.
         """
-        letter_orders = self.letter_orders(by_letters) if by_letters else None
         order = {0: 0}
         queue = [0]
         head = 0
         while head < len(queue):
+            if deadline is not None and head % 256 == 0:
+                deadline.check("numbering the states")
             q = queue[head]
             head += 1
-            targets = letter_orders[q] if by_letters else self.diagram_order(q)
+            targets = [t for t, _ in self.first_letters(q, deadline)] if by_letters \
+                else self.diagram_order(q)
             for t in targets:
                 if t not in order:
                     order[t] = len(queue)
@@ -214,109 +214,4 @@ class TransitionDiagram:
         for start in range(0, self.num_states, chunk):
             states = range(start, min(start + chunk, self.num_states))
             table[start:start + len(states)] = self._dense_rows(states, num_bits)
-        return table
-
-    @cached_property
-    def _arrays(self) -> tuple:
-        # A dummy last node so that indexing with a leaf's -1 stays in bounds.
-        return (np.asarray(self.node_var + (0,), dtype=np.int64),
-                np.asarray(self.node_low + (-1,), dtype=np.int64),
-                np.asarray(self.node_high + (-1,), dtype=np.int64))
-
-    def _dense_rows(self, states, num_bits: int) -> np.ndarray:
-        """Rows ``h(q, m)`` for m < 2**num_bits of the given states (int64 array)."""
-        masks = np.arange(1 << num_bits, dtype=np.int64)
-        var, low, high = self._arrays
-        roots = np.asarray([self.roots[q] for q in states], dtype=np.int64)
-        r = np.repeat(roots[:, None], masks.size, axis=1)
-        letters = np.broadcast_to(masks, r.shape)
-        inner = r >= 0
-        # Each pass moves every letter one node down; paths test at most num_bits bits.
-        while inner.any():
-            at = r[inner]
-            bit = (letters[inner] >> var[at]) & 1
-            r[inner] = np.where(bit == 1, high[at], low[at])
-            inner = r >= 0
-        return ~r
-
-    def letter_orders(self, num_bits: int) -> list:
-        """Per state, its successors in the order of the smallest letter leading to
-        them, from the dense rows (2**num_bits letters; small proposition sets)."""
-        orders = []
-        chunk = max(1, (1 << 20) >> num_bits)
-        for start in range(0, self.num_states, chunk):
-            rows = self._dense_rows(range(start, min(start + chunk, self.num_states)), num_bits)
-            for row in rows:
-                targets, first = np.unique(row, return_index=True)
-                orders.append(targets[np.argsort(first)].tolist())
-        return orders
-
-    def canonical(self, by_letters: int) -> tuple:
-        """``(diagram, old_of_new)``: states renumbered breadth-first from state 0, so
-        that equal languages give equal numberings; ``old_of_new[k]`` is the old
-        number of new state k.  Only for diagrams over letter bits.
-
-        Args:
-            by_letters: the number of bits, to take the successors of a state in the
-                order of the smallest letter leading to them, as a scan of the dense
-                table meets them (costs 2**bits per state, in numpy); or 0, to take
-                them in :meth:`diagram_order` (costs the diagram's size).
-        """
-        letter_orders = self.letter_orders(by_letters) if by_letters else None
-        order = {0: 0}
-        queue = [0]
-        head = 0
-        while head < len(queue):
-            q = queue[head]
-            head += 1
-            targets = letter_orders[q] if by_letters else self.diagram_order(q)
-            for t in targets:
-                if t not in order:
-                    order[t] = len(queue)
-                    queue.append(t)
-
-        def leaf(r: int) -> int:
-            return ~order[~r] if r < 0 else r
-
-        diagram = TransitionDiagram(
-            roots=tuple(leaf(self.roots[q]) for q in queue),
-            node_var=self.node_var,
-            node_low=tuple(leaf(r) for r in self.node_low),
-            node_high=tuple(leaf(r) for r in self.node_high),
-        )
-        return diagram, queue
-
-    def cubes(self, q: int) -> list:
-        """``[(t, value, care)]``: the paths of q's diagram as disjoint cubes; a letter m
-        follows the path iff ``m & care == value``; together they cover every letter."""
-        result = []
-        var, low, high = self.node_var, self.node_low, self.node_high
-        stack = [(self.roots[q], 0, 0)]
-        while stack:
-            r, value, care = stack.pop()
-            if r < 0:
-                result.append((~r, value, care))
-                continue
-            bit = 1 << var[r]
-            stack.append((high[r], value | bit, care | bit))
-            stack.append((low[r], value, care | bit))
-        return result
-
-    def dense(self, num_bits: int) -> np.ndarray:
-        """The dense table, ``(num_states, 2**num_bits)`` int64: row q, column m = h(q, m)."""
-        masks = np.arange(1 << num_bits, dtype=np.int64)
-        var = np.asarray(self.node_var + (0,), dtype=np.int64)
-        low = np.asarray(self.node_low + (-1,), dtype=np.int64)
-        high = np.asarray(self.node_high + (-1,), dtype=np.int64)
-        table = np.empty((self.num_states, masks.size), dtype=np.int64)
-        for q, root in enumerate(self.roots):
-            r = np.full(masks.size, root, dtype=np.int64)
-            inner = r >= 0
-            # Each pass moves every letter one node down; paths test at most num_bits bits.
-            while inner.any():
-                at = r[inner]
-                bit = (masks[inner] >> var[at]) & 1
-                r[inner] = np.where(bit == 1, high[at], low[at])
-                inner = r >= 0
-            table[q] = ~r
         return table

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 from ltl_planner.automaton.bdd import BddManager
 from ltl_planner.automaton.deadline import Deadline
-from ltl_planner.automaton.dfa import Dfa
+from ltl_planner.automaton.dfa import Dfa, compute_levels
 from ltl_planner.automaton.exceptions import TranslationLimitError
 from ltl_planner.automaton.formula import AND, AP, OR, RELEASE, UNTIL, FormulaBuilder, Node
 from ltl_planner.automaton.minimize import minimize
@@ -21,6 +21,10 @@ MAX_EXPLORED_STATES = 20_000
 
 DEFAULT_TIMEOUT_S = 10.0
 """Default bound on the translation time, in seconds."""
+
+MAX_LETTER_ORDERED_ENTRIES = 1 << 16
+"""Up to this many states x letters, states are numbered in the order a scan of the
+dense table meets them (as before the symbolic alphabet); above, in diagram order."""
 
 MAX_COMPOSITION_DEPTH = 32
 """Most nested levels of ``&``/``|`` translated as products of sub-automata; deeper
@@ -67,13 +71,16 @@ def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
     context = _Context(formula, builder, letter_var, bit_of_var, BddManager(deadline), deadline)
     automaton = _translate_node(nnf, context, 0)
     deadline.check("numbering the states")
-    # The dense-table order for the planner's small proposition sets (its tables and
-    # state numbers stay as they were); the diagram order above, which costs the
-    # diagram and not 2^|AP| per state.
-    by_letters = len(propositions) if len(propositions) <= DENSE_STEP_PROPOSITIONS else 0
-    transitions, old_of_new = automaton.transitions.relabelled(bit_of_var).canonical(by_letters)
-    return Dfa(formula, propositions, transitions,
-               tuple(automaton.accepting[q] for q in old_of_new))
+    # The dense-table order for the planner's small automata (their tables and
+    # state numbers stay as they were); the diagram order for larger ones, which
+    # costs the diagram and not up to 2^|AP| per state.
+    by_letters = len(propositions) <= DENSE_STEP_PROPOSITIONS and \
+        automaton.num_states << len(propositions) <= MAX_LETTER_ORDERED_ENTRIES
+    transitions, old_of_new = automaton.transitions.relabelled(bit_of_var).canonical(
+        by_letters, deadline)
+    accepting = tuple(automaton.accepting[q] for q in old_of_new)
+    levels = compute_levels(transitions, accepting, deadline)
+    return Dfa(formula, propositions, transitions, accepting, levels=levels)
 
 
 @dataclass(frozen=True)

@@ -38,10 +38,18 @@ def elapsed_of_failed_translation(formula: str, timeout_s: float) -> tuple:
     return time.monotonic() - start, info.value
 
 
+def best_of_three(formula: str, timeout_s: float) -> tuple:
+    """The shortest of three tries: on a machine with more runnable processes than
+    cores the kernel can hold this one off the CPU for 100 ms at a time, which no
+    check inside the process can shorten (see the CPU-time test below)."""
+    tries = [elapsed_of_failed_translation(formula, timeout_s) for _ in range(3)]
+    return min(tries, key=lambda t: t[0])
+
+
 @pytest.mark.parametrize("phase", list(SLOW))
 def test_deadline_holds_in_every_phase(phase):
     timeout_s = 0.3
-    elapsed, error = elapsed_of_failed_translation(SLOW[phase], timeout_s)
+    elapsed, error = best_of_three(SLOW[phase], timeout_s)
     assert elapsed <= timeout_s + SLACK_S, (phase, elapsed)
     assert error.quantity == "seconds of translation"
     assert f"needs {timeout_s} seconds of translation or more, above the limit of {timeout_s}; " \
@@ -68,11 +76,32 @@ def test_deadline_holds_on_a_busy_process():
     hog.start()
     try:
         for phase in ("exploration", "nested U/R"):
-            elapsed, _ = elapsed_of_failed_translation(SLOW[phase], 0.5)
+            elapsed, _ = best_of_three(SLOW[phase], 0.5)
             assert elapsed <= 0.5 + SLACK_S, (phase, elapsed)
     finally:
         stop.set()
         hog.join()
+
+
+@pytest.mark.parametrize("phase", list(SLOW))
+def test_clock_is_read_every_few_milliseconds_of_cpu(phase, monkeypatch):
+    # What the translation controls: the CPU time between two checks of the bound
+    # (a few ms; the largest gaps measured, 20-30 ms, are the interpreter's own
+    # garbage-collection passes; 0.08 s leaves room for a loaded machine).
+    seen = []
+    check = Deadline.check
+
+    def recording_check(self, phase_name="translation"):
+        seen.append(time.thread_time())
+        check(self, phase_name)
+
+    monkeypatch.setattr(Deadline, "check", recording_check)
+    start = time.thread_time()
+    with pytest.raises(TranslationLimitError):
+        translate(SLOW[phase], timeout_s=0.5)
+    gaps = [b - a for a, b in zip([start] + seen, seen)]
+    assert len(seen) > 10
+    assert max(gaps) <= 0.08, (phase, max(gaps))
 
 
 def test_minimisation_checks_the_deadline():
