@@ -5,7 +5,8 @@ Each run is ``ltl_launch --env E --task T --record BAG --until-done --timeout S`
 the virtual environment's bin folder, one at a time); its bag is then read offline (ltl_report's
 functions, no ROS graph). Per run it prints: the launcher's outcome line, steps walked (controller
 touchdowns) of the robot steps the controller was given, fell, the live task monitor's verdict, simulation time, wall time,
-safe-command ticks, missed lockstep commands, and the closest thigh/shank–terrain distance
+safe-command ticks while walking (the stop state before the walk and the safe command after a
+fall are not counted; the JSON has the total too), missed lockstep commands, and the closest thigh/shank–terrain distance
 (PyBullet, /sim/diagnostics). A plan the planner does not find (infeasible, failed) is a run that
 ends with ``PLANNER ...`` and 0 steps: it is reported, not skipped. Tasks are names in
 config/tasks.yaml, environments names in config/environments. The walk is not bit-reproducible run
@@ -59,7 +60,10 @@ class BenchRun:
     verdict: str
     sim_time_s: float
     wall_time_s: float
+    # Ticks the controller sent its safe command while walking (after the stop state, before a fall),
+    # and in all, the fall's safe command included [-].
     safe_command_ticks: int
+    safe_command_ticks_total: int
     missed_commands: int
     min_leg_terrain_distance_m: float
     closest_leg_link: str
@@ -157,12 +161,13 @@ def run_once(bin_dir: Path, environment: str, task: str, formula: str, run: int,
     outcome = _outcome_line(log_text)
     if not outcome:
         outcome = f"no outcome line (exit {exit_code}{', stopped after ' + format(wall_limit_s, 'g') + ' s wall' if exit_code == 130 else ''}); see {log}"
-    summary, evidence = {}, {}
+    summary, evidence, walking_safe = {}, {}, 0
     if bag.exists():
         try:
             record = read_run(str(bag))
             summary = summarise(record, str(bag))
             evidence = evidence_summary(record, step_evidence(record))
+            walking_safe = sum(1 for m in record.controller if m.safe_command_active and m.phase not in ("stop", "fallen"))
         except LtlLocomotionError as error:
             outcome += f"; bag unreadable: {error}"
     leg = evidence.get("min_leg_terrain_distance_m")
@@ -175,7 +180,8 @@ def run_once(bin_dir: Path, environment: str, task: str, formula: str, run: int,
         fell=bool(summary.get("fell", False)), fall_detail=str(summary.get("fall_detail", "")),
         verdict=str(summary.get("monitor_verdict_live", "")) or "none",
         sim_time_s=float(summary.get("sim_time_s", 0.0)), wall_time_s=wall_s,
-        safe_command_ticks=int(summary.get("safe_command_ticks", 0)),
+        safe_command_ticks=walking_safe,
+        safe_command_ticks_total=int(summary.get("safe_command_ticks", 0)),
         missed_commands=int(summary.get("missed_commands", 0)),
         min_leg_terrain_distance_m=_value(leg), closest_leg_link=leg["link"] if leg else "",
         min_swing_clearance_m=_value(evidence.get("min_swing_clearance_m")),
