@@ -132,10 +132,10 @@ class SwingTerrainSettings:
     pad_m: half width of the band along the path that must clear the terrain (foot sphere and
     the shank above it; the band ends at the path's ends: the foot never goes beyond its target).
     apex_margin_m: the apex stands this far above the highest terrain in that band (foot sphere
-    bottom). riser_distance_m / late_start_phase / rise_margin_m: when terrain higher than the
-    lift-off lies within riser_distance_m along the path, the foot only lifts before it moves
-    forward, for the shortest of late_start_step_phase, 2 x that, ... up to late_start_phase that
-    keeps its bottom rise_margin_m above that terrain while it rises. descent_past_m: the descent
+    bottom). late_start_phase / late_start_step_phase / rise_margin_m: when terrain higher than
+    the lift-off lies under the path and the foot, moving at once, would come within
+    rise_margin_m of it while it rises, it only lifts before it moves forward, for the shortest
+    of late_start_step_phase, 2 x that, ... up to late_start_phase that keeps that margin. descent_past_m: the descent
     starts once the foot is this far past the last path point whose band is higher than the
     target. max_descent_progress: the descent starts no later than this fraction of the path
     (IHMC's CollisionFreeSwingCalculator keeps the foot high until 85 % of the path).
@@ -145,7 +145,6 @@ class SwingTerrainSettings:
 
     pad_m: float = 0.05
     apex_margin_m: float = 0.05
-    riser_distance_m: float = 0.2
     late_start_phase: float = 0.25
     late_start_step_phase: float = 0.05
     rise_margin_m: float = 0.02
@@ -245,8 +244,7 @@ def plan_swing_shape(
                float(np.max(heights)) + foot_radius_m + settings.apex_margin_m)
     if horizontal_start_phase is None:
         horizontal_start_phase = 0.0
-        near = fractions * length <= settings.riser_distance_m
-        if np.any(heights[near] > start_in_world[2] - foot_radius_m + settings.level_tolerance_m):
+        if np.any(heights > start_in_world[2] - foot_radius_m + settings.level_tolerance_m):
             # Lift before moving, no longer than the riser needs (a late start speeds the horizontal up).
             candidates = np.arange(settings.late_start_step_phase, settings.late_start_phase + 1e-9,
                                    settings.late_start_step_phase)

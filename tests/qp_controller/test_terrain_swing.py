@@ -103,3 +103,31 @@ def test_every_swing_of_the_shipped_walks_clears_the_terrain(name):
     worst = min(clearances, key=lambda c: c.min_clearance_m)
     assert worst.min_clearance_m >= 0.04, worst
     assert min(c.min_foot_clearance_m for c in clearances) >= -1e-9
+
+
+@pytest.mark.parametrize("environment_name, task", [("env1", "phi1"), ("env1", "phi2"), ("env2", "phi1"), ("env3", "phi1")])
+def test_every_swing_and_foothold_of_the_shipped_tasks_planned_for_the_robots_feet_clears(environment_name, task):
+    import yaml
+
+    from ltl_locomotion.config_paths import config_directory, resolve_environment
+    from ltl_planner.environment import Environment
+    from ltl_planner.environment.footholds import FootholdModel
+    from ltl_planner.planner import plan
+    from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotFootholds, model_paced_plan
+    from qp_controller.plan import FEET
+
+    environment = Environment.from_yaml(resolve_environment(environment_name))
+    formula = yaml.safe_load((config_directory() / "tasks.yaml").read_text())[task]
+    result = plan(environment, formula, scenario="scn1", timeout_s=120.0, footholds=FootholdModel())
+    assert result.status == "succeeded", result.reason
+    footholds = RobotFootholds(environment, FootholdModel())
+    walking_plan = model_paced_plan(result.footsteps, FEET[result.steps[0].foot], footholds)
+    for step in walking_plan.footsteps:
+        x, y, z = step.position_in_world
+        assert footholds.admissible(x, y, z - FOOT_RADIUS_M), step
+    clearances = check_swing_clearance(walking_plan, ROBOT_PACED_CONTROLLER_CONFIG)
+    assert len(clearances) == walking_plan.step_count
+    worst = min(clearances, key=lambda c: c.min_clearance_m)
+    # Measured: env1 phi1/phi2 and env3 phi1 0.043 m, env2 phi1 0.039 m.
+    assert worst.min_clearance_m >= 0.035, worst
+    assert min(c.min_foot_clearance_m for c in clearances) >= -1e-9
