@@ -324,11 +324,16 @@ class FootholdMap:
 
 
 def foothold_map(env, model: FootholdModel) -> FootholdMap:
-    """The FootholdMap of (env, model), built once and kept on the environment object."""
-    cache = env.__dict__.setdefault("_foothold_maps", {})
-    found = cache.get(model)
+    """The FootholdMap of (env, model), built once and kept on the environment's terrain object.
+
+    Keyed by what it is made of (model, bounds, obstacles), so an environment copied with another
+    start (a re-plan from a step boundary, dataclasses.replace) reuses it.
+    """
+    cache = env.terrain.__dict__.setdefault("_foothold_maps", {})
+    key = (model, env.bounds, env.obstacles)
+    found = cache.get(key)
     if found is None:
-        found = cache[model] = FootholdMap(env, model)
+        found = cache[key] = FootholdMap(env, model)
     return found
 
 
