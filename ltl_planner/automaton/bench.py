@@ -8,6 +8,12 @@ over 8 propositions) are reported as distributions.  When ``mona`` and the
 they translate the same formulas in the same run, side by side, and their
 automata are checked against ours (exact language equality on non-empty words,
 and random traces).
+
+``--corpus FILE`` (issue 15) instead runs every formula of a corpus of
+third-party formulas (bench/automaton/corpus.txt, sources written down in it)
+through both translators in the same run and prints CPU times (ours: this
+process; MONA: the ``mona`` process's own rusage) with per-bucket medians by
+number of propositions.
 """
 
 import argparse

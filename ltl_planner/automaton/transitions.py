@@ -109,12 +109,15 @@ class TransitionDiagram:
         r = self.roots[q]
         return (~r,) if r < 0 else tuple(sorted(self._targets_below[r]))
 
-    def diagram_order(self, q: int) -> list:
+    def diagram_order(self, q: int, seen_nodes: set | None = None) -> list:
         """The successors of q in the order a depth-first walk of its diagram meets
-        them (low child first): canonical, since the reduced diagram is."""
+        them (low child first): canonical, since the reduced diagram is.
+
+        ``seen_nodes``: nodes walked before (updated); their leaves are left out,
+        so a caller numbering states walks each shared node once in all."""
         result = []
         seen_states = set()
-        seen_nodes = set()
+        seen_nodes = set() if seen_nodes is None else seen_nodes
         low, high = self.node_low, self.node_high
         stack = [self.roots[q]]
         while stack:
@@ -161,20 +164,22 @@ class TransitionDiagram:
             by_letters: take the successors of a state in the order of the
                 smallest letter leading to them, as a scan of the dense table meets
                 them (:meth:`first_letters`: its cost grows with the number of
-                successors below each node); else in :meth:`diagram_order` (costs
-                the diagram's size).
+                successors below each node); else in :meth:`diagram_order`, each
+                node walked once for all states (a node met again only leads to
+                states already numbered), so it costs the diagram's size.
             deadline: checked every 256 states, if given.
         """
         order = {0: 0}
         queue = [0]
         head = 0
+        walked: set = set()
         while head < len(queue):
             if deadline is not None and head % 256 == 0:
                 deadline.check("numbering the states")
             q = queue[head]
             head += 1
             targets = [t for t, _ in self.first_letters(q, deadline)] if by_letters \
-                else self.diagram_order(q)
+                else self.diagram_order(q, walked)
             for t in targets:
                 if t not in order:
                     order[t] = len(queue)

@@ -184,10 +184,12 @@ def test_too_long_formula_is_a_limit_not_a_syntax_error():
 def test_generated_length_formulas_parse():
     # Lydia's Nim tasks conjoin thousands of clauses (300,000+ characters); a long
     # chain of '&' is one n-ary node, built in linear time.
-    clauses = [f"G (x{i % 6} -> X[!] y{i % 5})" for i in range(12_000)]
+    clauses = [f"G (x{i % 50} -> !y{i % 50})" for i in range(14_000)]
     text = " && ".join(clauses)
     assert len(text) > 250_000
-    assert translate(text, timeout_s=60).propositions[:2] == ("x0", "x1")
+    dfa = translate(text, timeout_s=60)
+    assert len(dfa.propositions) == 100 and dfa.propositions[:2] == ("x0", "x1")
+    assert dfa.num_states == 3  # start, "no clause broken yet" (accepting), sink
 
 
 def test_spot_comments_are_white_space():
