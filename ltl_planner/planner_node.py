@@ -1,6 +1,6 @@
 """``planner_node``: LTL tasks from /task in, plans and status out. A thin shell over the planner.
 
-Subscribes /task (std_msgs/String, default QoS: reliable, volatile, depth 10).
+Subscribes /task (std_msgs/String: reliable, volatile, keep all, so a burst loses no task).
 Publishes (reliable + transient local, so late joiners get the latest): /planner/status,
 /plan/footsteps, /plan/com_trajectory, /plan/com_path, /viz/environment, /viz/plan, and
 /planner/environment (std_msgs/String, JSON {"name", "path"} of the loaded environment).
@@ -23,7 +23,7 @@ import threading
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
 
@@ -38,7 +38,11 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durabi
 # Status keeps a history of 100: a burst of tasks (each answered twice) must not overwrite statuses a
 # reliable reader has not acknowledged yet, and a late `ltl_send_task` still sees its task's states.
 STATUS_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-TASK_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+# Every task sent is kept until the executor takes it (a burst while the machine is busy once
+# overflowed a history of 100 and lost 234 of 1,000 tasks without a status); tasks are short-lived,
+# and each one is preempted by the next, so the backlog drains as fast as it is read.
+TASK_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
 TIMEOUT_CHECK_PERIOD_S = 0.1
 # How often the executor loop looks at the stop flag set by SIGINT/SIGTERM [s].
 STOP_POLL_PERIOD_S = 0.1
@@ -150,8 +154,8 @@ class PlannerNode(Node):
             ),
             self._on_outcome,
         )
-        # Reliable, volatile like the default QoS of `ros2 topic pub` (compatible with it); a history of
-        # 100 rides out a burst while the executor catches up instead of silently keeping the last 10.
+        # Reliable, volatile like the default QoS of `ros2 topic pub` (compatible with it); KEEP_ALL
+        # rides out a burst while the executor catches up instead of silently keeping the last few.
         self.create_subscription(String, "/task", self._on_task, TASK_QOS)
         self._step_boundary = None
         self.create_subscription(StepBoundary, "/controller/step_boundary", self._on_step_boundary, LATCHED_QOS)

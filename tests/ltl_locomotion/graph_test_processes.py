@@ -132,7 +132,7 @@ class TaskClient:
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
-        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
         from std_msgs.msg import String
 
         from ltl_locomotion_msgs.msg import PlannerStatus
@@ -143,12 +143,17 @@ class TaskClient:
         self.node = rclpy.create_node("graph_test_client", context=self.context)
         self.statuses = []
         self._lock = threading.Lock()
-        status_qos = QoSProfile(depth=status_depth, reliability=ReliabilityPolicy.RELIABLE,
+        # Keep every status until the spin thread takes it (``status_depth`` is the writer's
+        # transient-local depth this client asks to be given on joining).
+        status_qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=status_depth, reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.status_subscription = self.node.create_subscription(
             PlannerStatus, "/planner/status", self._on_status, status_qos
         )
-        self.publisher = self.node.create_publisher(String, "/task", 10)
+        # KEEP_ALL on both ends of /task: with KEEP_LAST 10, a burst of 100 tasks/s on a busy
+        # machine overwrote tasks the planner had not acknowledged yet (12 of 1,000 lost).
+        self.publisher = self.node.create_publisher(
+            String, "/task", QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self._executor = SingleThreadedExecutor(context=self.context)
         self._executor.add_node(self.node)
         self._thread = threading.Thread(target=self._executor.spin, daemon=True)

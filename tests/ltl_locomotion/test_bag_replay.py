@@ -163,10 +163,15 @@ def test_keyboard_steps_and_resumes_from_a_terminal_and_restores_it(bag):
         while termios.tcgetattr(slave_fd)[3] & termios.ICANON:  # key mode is set after the banner
             time.sleep(0.01)
         time.sleep(0.5)  # paused: nothing may be published now
+        # CLOCK_MONOTONIC is one clock for every process on the machine: the subscriber's receive
+        # times can be compared with these key times.
+        keys_ns = [time.monotonic_ns()]
         os.write(master_fd, b"\x1b[C")
         time.sleep(0.3)
+        keys_ns.append(time.monotonic_ns())
         os.write(master_fd, b"\x1b[C")
         time.sleep(0.3)
+        keys_ns.append(time.monotonic_ns())
         os.write(master_fd, b" ")
         output, _ = replay.communicate(timeout=30)
         received = json.loads(subscriber.communicate(timeout=60)[0])
@@ -176,9 +181,10 @@ def test_keyboard_steps_and_resumes_from_a_terminal_and_restores_it(bag):
     assert replay.returncode == 0, output
     assert output.count("stepped to /joint_states") == 2 and "playing" in output
     assert [digest for digest, _ in received] == digests
-    # The two steps came one by one, 0.3 s apart, before the resumed stream.
-    assert (received[1][1] - received[0][1]) / 1e9 > 0.2
-    assert (received[2][1] - received[1][1]) / 1e9 > 0.2
+    # The two steps came one by one, each after its key, and the stream only after the space:
+    # causality holds however late a busy machine delivers them (wall-clock gaps would not).
+    assert received[0][1] > keys_ns[0] and received[1][1] > keys_ns[1] and received[2][1] > keys_ns[2], (
+        [r[1] for r in received[:3]], keys_ns)
     assert termios.tcgetattr(slave_fd)[3] == before[3]
     os.close(master_fd)
     os.close(slave_fd)
