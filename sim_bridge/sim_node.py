@@ -86,11 +86,11 @@ class SimNode(Node):
 
         self._gait = declare(self, "gait", "as_planned", f"one of {', '.join(GAITS)}, as controller_node's gait",
                              rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
-        declare(self, "command_timeout_s", 0.05, "a wall-clock wait per tick in seconds such as 0.05",
+        declare(self, "command_timeout_s", 1.0, "a wall-clock wait per tick in seconds such as 1.0",
                 rule=lambda value: value > 0.0, rule_text="> 0")
         declare(self, "startup_timeout_s", 120.0, "seconds to wait for the first plan such as 120.0",
                 rule=lambda value: value > 0.0, rule_text="> 0")
-        declare(self, "max_consecutive_missed_commands", 200, "a number of ticks >= 1 such as 200",
+        declare(self, "max_consecutive_missed_commands", 10, "a number of ticks >= 1 such as 10",
                 rule=lambda value: value >= 1, rule_text=">= 1")
         declare(self, "diagnostics_period_ticks", 100, "a number of ticks >= 1 such as 100",
                 rule=lambda value: value >= 1, rule_text=">= 1")

@@ -3,12 +3,14 @@ sim_node:
   ros__parameters:
     environment: env1
     gui: false
-    # Wall-clock wait for the command of a tick before the last command is held [s].
-    command_timeout_s: 0.05
+    # Wall-clock wait for the command of a tick before the last command is held [s]. Long on
+    # purpose: a controller descheduled on a busy machine must delay the lockstep, not change the
+    # walk (at 0.05 s, env1 walks under load held 96-285 ticks on stale torques).
+    command_timeout_s: 1.0
     # Wall-clock wait for the controller's first command before the run is abandoned [s].
     startup_timeout_s: 120.0
     # Consecutive held ticks after which the controller is declared dead and sim_node exits [-].
-    max_consecutive_missed_commands: 200
+    max_consecutive_missed_commands: 10
     # Ticks between /sim/diagnostics reports [-].
     diagnostics_period_ticks: 100
     # Conversion of a plan received while standing (ltl_locomotion/plan_conversion.py, docs/graph.md):
