@@ -12,9 +12,9 @@ step becomes 0.4 s robot steps along the segment p_{k-1} -> p_k, and the CoM ref
 of those footsteps (qp_controller.lip_plan).
 """
 
-import numpy as np
-
 from dataclasses import dataclass
+
+import numpy as np
 
 from ltl_planner.environment.footholds import (
     FootholdModel,
