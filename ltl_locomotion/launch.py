@@ -1,7 +1,7 @@
 """``ltl_launch``: start the node graph as processes, like ``ros2 launch`` does, and supervise it.
 
     ltl_launch --env env1 [--task F] [--record PATH.mcap] [--gui] [--until-done] [--timeout SIM_S] [--foxglove]
-               [--domain-id N]
+               [--domain-id N] [--real-time | --no-real-time]
 
 Each node runs as ``python -m <module> --ros-args -r __node:=NAME -p use_sim_time:=true
 --params-file config/params/NAME.yaml [-p ...]``, so the same command line starts it alone.
@@ -91,7 +91,8 @@ def build_graph(options: argparse.Namespace, domain_id: int = 0) -> list:
     per_node_parameters = {
         "planner_node": {"environment": str(environment_path)},
         "task_monitor": {"environment": str(environment_path)},
-        "sim_node": {"environment": str(environment_path), "gui": bool(options.gui)},
+        "sim_node": {"environment": str(environment_path), "gui": bool(options.gui),
+                     "real_time": bool(options.gui if options.real_time is None else options.real_time)},
         "controller_node": {"environment": str(environment_path)},
     }
     for override in options.param:
@@ -162,7 +163,11 @@ def parse_arguments(argv: list | None) -> argparse.Namespace:
     parser.add_argument("--env", default="env1", help="environment name in config/environments, or a path")
     parser.add_argument("--task", default=None, help="LTL formula sent on /task once the planner is up")
     parser.add_argument("--record", default=None, metavar="PATH.mcap", help="record every topic into this bag")
-    parser.add_argument("--gui", action="store_true", help="open the PyBullet GUI")
+    parser.add_argument("--gui", action="store_true", help="open the PyBullet GUI (paced to real time)")
+    parser.add_argument("--real-time", dest="real_time", action="store_true", default=None,
+                        help="pace simulated time to the wall clock (default with --gui)")
+    parser.add_argument("--no-real-time", dest="real_time", action="store_false",
+                        help="with --gui: run as fast as the machine allows")
     parser.add_argument("--until-done", action="store_true", help="exit when the task is satisfied or fails")
     parser.add_argument("--timeout", type=float, default=0.0, metavar="SIM_SECONDS",
                         help="with --until-done: fail after this much simulation time (0: none)")

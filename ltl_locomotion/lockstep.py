@@ -100,3 +100,21 @@ class RealTimeFactor:
         self._last_wall_s = now
         self._last_tick = tick
         return self.value
+
+
+@dataclass(frozen=True)
+class RealTimePacer:
+    """Paces the lockstep to the wall clock: tick k is stepped no earlier than its simulated time.
+
+    time_step_s: simulated time per tick [s]; first_tick / first_wall_s: the tick and the
+    ``time.perf_counter()`` reading [s] pacing starts from. The pacer only ever waits: a lockstep
+    slower than real time runs as fast as it can.
+    """
+
+    time_step_s: float
+    first_tick: int
+    first_wall_s: float
+
+    def wait_s(self, tick: int, now_wall_s: float) -> float:
+        """Seconds to sleep before stepping ``tick`` at wall time ``now_wall_s`` (0 when late)."""
+        return max(0.0, self.first_wall_s + (tick - self.first_tick) * self.time_step_s - now_wall_s)

@@ -34,7 +34,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
-from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor
+from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor, RealTimePacer
 from ltl_locomotion.take_loop_node import TakeLoop
 from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, SimDiagnostics
 from sim_bridge.leg_clearance import monitor_for
@@ -92,6 +92,7 @@ class SimNode(Node):
                 rule=lambda value: value > 0.0, rule_text="> 0")
         declare(self, "max_consecutive_missed_commands", 10, "a number of ticks >= 1 such as 10",
                 rule=lambda value: value >= 1, rule_text=">= 1")
+        declare(self, "real_time", False, "true or false")
         declare(self, "diagnostics_period_ticks", 100, "a number of ticks >= 1 such as 100",
                 rule=lambda value: value >= 1, rule_text=">= 1")
         declare(self, "max_ticks", 0, "a number of ticks, 0 for no limit", rule=lambda value: value >= 0,
@@ -99,6 +100,9 @@ class SimNode(Node):
         parameter = lambda name: self.get_parameter(name).value  # noqa: E731
         self._startup_timeout_s = float(parameter("startup_timeout_s"))
         self._diagnostics_period = max(1, int(parameter("diagnostics_period_ticks")))
+        # Paced: tick k is stepped no earlier than k time steps of wall time after the first, so
+        # a person watching (--gui) sees the true speed; unpaced, the lockstep runs flat out.
+        self._real_time = bool(parameter("real_time"))
         self._max_ticks = int(parameter("max_ticks"))
         self._backend = backend_factory(str(parameter("environment")), bool(parameter("gui")))
         self._time_step_s = float(self._backend.time_step_s)
@@ -278,8 +282,11 @@ class SimNode(Node):
             self._publish_state(observation)
         self.get_logger().info("controller answered; stepping in lockstep at 1 kHz")
         self._real_time_factor.update(self._lockstep.tick)
+        pacer = RealTimePacer(self._time_step_s, self._lockstep.tick, time.perf_counter()) if self._real_time else None
         try:
             while not self.stop_requested.is_set():
+                if pacer is not None:
+                    time.sleep(pacer.wait_s(self._lockstep.tick, time.perf_counter()))
                 observation = self._backend.step(self._torques_nm)
                 self._lockstep.advance()
                 if self._leg_clearance is not None:

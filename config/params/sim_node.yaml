@@ -3,6 +3,9 @@ sim_node:
   ros__parameters:
     environment: env1
     gui: false
+    # Pace simulated time to the wall clock (ltl_launch --real-time; on with --gui); false runs the
+    # lockstep as fast as the machine allows.
+    real_time: false
     # Wall-clock wait for the command of a tick before the last command is held [s]. Long on
     # purpose: a controller descheduled on a busy machine must delay the lockstep, not change the
     # walk (at 0.05 s, env1 walks under load held 96-285 ticks on stale torques).

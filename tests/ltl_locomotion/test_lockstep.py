@@ -37,3 +37,13 @@ def test_real_time_factor_is_simulated_over_wall_time():
     factor = RealTimeFactor(time_step_s=0.001)
     factor.update(0, wall_s=10.0)
     assert factor.update(500, wall_s=11.0) == pytest.approx(0.5)
+
+
+def test_the_real_time_pacer_waits_until_a_tick_is_due_and_never_when_late():
+    from ltl_locomotion.lockstep import RealTimePacer
+
+    pacer = RealTimePacer(time_step_s=0.001, first_tick=100, first_wall_s=50.0)
+    assert pacer.wait_s(100, 50.0) == 0.0
+    # Tick 150 is due 50 ms of wall time after tick 100.
+    assert abs(pacer.wait_s(150, 50.02) - 0.03) < 1e-12
+    assert pacer.wait_s(150, 50.08) == 0.0
