@@ -17,6 +17,7 @@ from ltl_planner.automaton.exceptions import (
     UnsatisfiableFormulaError,
 )
 from ltl_planner.automaton.parser import MAX_FORMULA_LENGTH, MAX_NESTING_DEPTH
+from ltl_planner.automaton.transitions import MAX_DIAGRAM_NODES
 from ltl_planner.automaton.translate import (
     DEFAULT_TIMEOUT_S,
     MAX_EXPLORED_STATES,
@@ -30,6 +31,7 @@ __all__ = [
     "Dfa",
     "LtlSyntaxError",
     "MAX_BDD_NODES",
+    "MAX_DIAGRAM_NODES",
     "MAX_EXPLORED_STATES",
     "MAX_FORMULA_LENGTH",
     "MAX_NESTING_DEPTH",

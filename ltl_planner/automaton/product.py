@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from ltl_planner.automaton.deadline import CHECK_STRIDE, Deadline
 from ltl_planner.automaton.exceptions import TranslationLimitError
-from ltl_planner.automaton.transitions import TransitionDiagram
+from ltl_planner.automaton.transitions import MAX_DIAGRAM_NODES, TransitionDiagram
 
 AND = "and"
 OR = "or"
@@ -139,6 +139,11 @@ def product(first: Automaton, second: Automaton, op: str, formula: str, max_stat
             r = unique.get(triple)
             if r is None:
                 r = len(node_var)
+                if r >= MAX_DIAGRAM_NODES:
+                    raise TranslationLimitError(
+                        formula, "transition diagram nodes", r + 1, MAX_DIAGRAM_NODES,
+                        "the automaton's transitions are too large; simplify the task",
+                    )
                 unique[triple] = r
                 node_var.append(v)
                 node_low.append(m0)

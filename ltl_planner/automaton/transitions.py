@@ -19,6 +19,11 @@ import numpy as np
 
 from ltl_planner.automaton.deadline import Deadline
 
+MAX_DIAGRAM_NODES = 2_000_000
+"""Most decision-diagram nodes one exploration or product may create (about 200 MB):
+a DFA can be small in states and still have exponentially large transitions
+(G p1 & F p2 & ... & F pk: 3^k nodes)."""
+
 DENSE_STEP_PROPOSITIONS = 12
 """Up to this many propositions (and Dfa's MAX_TABLE_ENTRIES), ``Dfa.step_mask`` is one
 lookup in the dense table, as the planner's hot loop expects, and the renderings list

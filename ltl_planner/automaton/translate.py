@@ -14,7 +14,7 @@ from ltl_planner.automaton.product import AND as product_and
 from ltl_planner.automaton.product import OR as product_or
 from ltl_planner.automaton.product import Automaton, product
 from ltl_planner.automaton.progression import Progression
-from ltl_planner.automaton.transitions import DENSE_STEP_PROPOSITIONS
+from ltl_planner.automaton.transitions import DENSE_STEP_PROPOSITIONS, MAX_DIAGRAM_NODES
 
 MAX_EXPLORED_STATES = 20_000
 """Most automaton states explored before minimisation."""
@@ -192,6 +192,11 @@ def _explore(prog: Progression, formula: str, deadline: Deadline) -> tuple:
                 continue
             stack.pop()
             bdd.charge(1)
+            if len(node_var) >= MAX_DIAGRAM_NODES:
+                raise TranslationLimitError(
+                    formula, "transition diagram nodes", len(node_var) + 1, MAX_DIAGRAM_NODES,
+                    "the automaton's transitions are too large; simplify the task",
+                )
             node_of[w] = len(node_var)
             node_var.append(var[w])
             node_low.append(r0)

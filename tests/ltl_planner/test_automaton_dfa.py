@@ -143,3 +143,13 @@ def test_guard_text():
     assert guard_text([], props) == "false"
     assert guard_text([1, 3, 5, 7], props) == "green"
     assert guard_text([2], props) == "!green & red & !yellow"
+
+
+def test_transition_diagram_limit_names_the_resource(monkeypatch):
+    # G p1 & F p2 & ... & F p8: 128 states, 3^7-odd diagram nodes.
+    monkeypatch.setattr("ltl_planner.automaton.product.MAX_DIAGRAM_NODES", 100)
+    with pytest.raises(TranslationLimitError) as info:
+        translate("G p1 & " + " & ".join(f"F p{i}" for i in range(2, 9)))
+    assert info.value.quantity == "transition diagram nodes"
+    assert "needs 101 transition diagram nodes or more, above the limit of 100; the " \
+           "automaton's transitions are too large" in str(info.value)
