@@ -64,6 +64,7 @@ setup(
             "ltl_report = ltl_locomotion.report:main",
             "ltl_send_task = ltl_locomotion.send_task:main",
             "ltl_walk = ltl_locomotion.walk:main",
+            "ltl_walk_bench = ltl_locomotion.walk_bench:main",
             "ltl_automaton = ltl_planner.automaton.__main__:main",
             "ltl_plan_bench = ltl_planner.bench:main",
             "ltl_plan_plot = ltl_planner.plot:main",
