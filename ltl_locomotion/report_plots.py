@@ -148,7 +148,7 @@ def write_plots(record, offline_states: list, out_dir: Path, environment=None, s
     if offline_states:
         axes.step(record.com_time_s, offline_states, where="post", linestyle="--", label="offline, recorded CoM")
     if record.com_plan is not None and record.com_plan.samples:
-        from ltl_locomotion.plan_conversion import ConversionSettings
+        from qp_controller.gait.conversion import ConversionSettings
 
         # Plan time 0 is the end of the initial double support the controller adds before step 0.
         start_s = (_stamp_s(record.controller[0].header) if record.controller else 0.0) + \

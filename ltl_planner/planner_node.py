@@ -289,7 +289,7 @@ class PlannerNode(Node):
 
 def replan_start_from_boundary(boundary: StepBoundary) -> ReplanStart:
     """ReplanStart of a StepBoundary message: p_0 on the CoM line beside the foot that touches down."""
-    from ltl_locomotion.plan_conversion import start_contact_xy
+    from qp_controller.gait.conversion import start_contact_xy
 
     stance = boundary.stance_position
     return ReplanStart(

@@ -118,7 +118,7 @@ class ControllerNode(Node):
     """Take loop around a WalkingController."""
 
     def __init__(self, controller_factory):
-        """``controller_factory(gait) -> WalkingController`` (``gait`` one of plan_conversion.GAITS)."""
+        """``controller_factory(gait) -> WalkingController`` (``gait`` one of gait.conversion.GAITS)."""
         super().__init__("controller_node")
         from ltl_locomotion.parameters_node import declare
         from qp_controller.gait.conversion import GAITS

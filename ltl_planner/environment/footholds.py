@@ -44,7 +44,7 @@ Rules of a robot step (consecutive robot contacts A -> B, feet alternating):
     swing_obstacle the straight path of the swing foot, from its previous foothold (two contacts
                    back) to its new one, stays obstacle_clearance_m from every obstacle box.
 
-Robot contacts of one planner step p_k -> p_k+1 (step_contacts; ltl_locomotion.robot_paced walks
+Robot contacts of one planner step p_k -> p_k+1 (step_contacts; qp_controller.gait.robot_paced walks
 them): on one level the midpoint (position and heading interpolated at 0.5, as the conversion
 computes them) and p_k+1; a step that changes level is one robot step to p_k+1 (no contact on
 the riser). Which foot stands on which contact depends on the conversion's history, so the
