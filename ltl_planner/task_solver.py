@@ -13,7 +13,7 @@ becomes a PlanOutcome with a state and a detail that names the problem and the f
 import re
 import time
 
-from ltl_planner.automaton import AutomatonError, LtlSyntaxError, translate
+from ltl_planner.automaton import AutomatonError, LtlSyntaxError, propositions_of, translate
 from ltl_planner.plan_outcome import FAILED, INFEASIBLE, REJECTED, SUCCEEDED, PlanOutcome
 from ltl_planner.planner_result_adapter import outcome_from_planner_result
 
@@ -64,21 +64,26 @@ class TaskSolver:
 
         if not task.strip():
             return answer(REJECTED, "the task is empty; fix: send an LTL formula such as \"F red & G !obstacle\"")
+        # Names are checked on the parse, before the translation: a task over names this world
+        # does not define is answered at once, however long its automaton would take to build.
         try:
-            dfa = translate(task)
+            names = propositions_of(task)
         except LtlSyntaxError as error:
             return answer(REJECTED, f"syntax error at column {error.column}: {error}")
         except AutomatonError as error:
             return answer(REJECTED, f"cannot translate the task: {error}")
         known = tuple(self.environment.propositions)
-        unknown = [name for name in dfa.propositions if name not in known]
+        unknown = [name for name in names if name not in known]
         if unknown:
             return answer(
                 REJECTED,
                 f"unknown propositions {', '.join(unknown)}: environment '{self.environment.name}' defines "
                 f"{', '.join(known)}; fix: use only these names{_glued_operator_note(task, unknown)}",
-                automaton_states=dfa.num_states,
             )
+        try:
+            dfa = translate(task)
+        except AutomatonError as error:
+            return answer(REJECTED, f"cannot translate the task: {error}")
         if dfa.is_unsatisfiable:
             return answer(
                 INFEASIBLE, "no trace satisfies the task (its automaton's initial state is a sink)",

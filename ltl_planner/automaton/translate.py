@@ -31,6 +31,20 @@ MAX_COMPOSITION_DEPTH = 32
 ones are progressed whole (keeps the recursion far below Python's limit)."""
 
 
+def propositions_of(formula: str) -> tuple:
+    """The proposition names of ``formula`` in order of first occurrence, without translating it.
+
+    Parsing is linear in the formula's length, so a caller can reject names it does not know
+    before paying for a translation that may take seconds.
+
+    Raises:
+        LtlSyntaxError: the formula does not parse (with the column).
+    """
+    builder = FormulaBuilder()
+    parse(formula, builder)
+    return tuple(dict.fromkeys(n.name for n in builder.nodes if n.kind == AP))
+
+
 def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
     """Translate an LTL formula (Spot syntax, finite-trace semantics) into its minimal DFA.
 

@@ -40,7 +40,7 @@ EXPECTED = {
     "dangling_operator": (("rejected",), "syntax error at column"),
     "operator_like_proposition": (("rejected", "succeeded", "infeasible"), "reads as"),
     "unknown_proposition": (("rejected",), "unknown propositions"),
-    "too_many_propositions": (("rejected",), "cannot translate the task"),
+    "too_many_propositions": (("rejected",), "unknown propositions p"),
     "translation_time_limit": (("rejected",), "cannot translate the task"),  # the time or BDD-node limit
     "over_parser_length": (("rejected",), "characters long, over the limit max_task_chars"),
 }
@@ -94,7 +94,7 @@ def _unknown(rng: random.Random) -> str:
 
 
 def _too_many_propositions(rng: random.Random) -> str:
-    # More propositions than the translator's MAX_PROPOSITIONS (12): rejected before any state.
+    # Many names the world does not define: rejected on the parse, before any translation.
     names = rng.sample([f"p{i}" for i in range(40)], rng.randint(13, 30))
     return " & ".join(f"F {name}" for name in names)
 
