@@ -12,8 +12,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ltl_planner.automaton import proposition_polarities
 from ltl_planner.config_files import resolve
 from ltl_planner.environment.footholds import Contact, FootholdModel, start_admissible
+from ltl_planner.environment.region_margins import with_task_region_margins
 from ltl_planner.exceptions import PlannerUsageError, UnknownPropositionError
 from ltl_planner.primitives.library import PrimitiveLibrary
 from ltl_planner.primitives.primitive import to_world
@@ -32,6 +34,9 @@ ENGINES = ("compiled", "python")
 # than with the paper's contact point; 0.2 m cells find env1 phi1/phi2 and env2 phi1, 0.25 m do not
 # (docs/planner.md).
 ROBOT_LATTICE = Lattice(position_m=0.2)
+# With the robot's foothold model, regions the task only avoids grow by this and regions it only
+# seeks shrink by it (region_margins.py): the walked CoM sways and cuts corners by several cm [m].
+ROBOT_REGION_MARGIN_M = 0.15
 # Eq. (18): R = diag(3.33, 0) on u = (delta psi, l), G = 0 on v.
 R_MATRIX = np.diag([3.33, 0.0])
 G_MATRIX = np.zeros((3, 3))
@@ -135,6 +140,10 @@ def build_problem(env, formula, scenario="scn1", sample_period_s: float = 0.02,
     unknown = set(dfa.propositions) - set(env.propositions)
     if unknown:
         raise UnknownPropositionError(unknown, env.propositions, env.name)
+    if footholds is not None:
+        # The walking robot's CoM is not the planner's c(t): plan clear of the regions the task
+        # avoids and well inside those it seeks (region_margins.py).
+        env = with_task_region_margins(env, proposition_polarities(dfa.formula), ROBOT_REGION_MARGIN_M)
     rules = scenario if isinstance(scenario, KeyframeRules) else KeyframeRules.from_yaml(
         resolve(scenario, "keyframe_rules"))
     # eq. (6) names are always known; a flat world simply never makes st, ll or ul true.

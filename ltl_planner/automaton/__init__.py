@@ -21,6 +21,7 @@ from ltl_planner.automaton.transitions import MAX_DIAGRAM_NODES
 from ltl_planner.automaton.translate import (
     DEFAULT_TIMEOUT_S,
     MAX_EXPLORED_STATES,
+    proposition_polarities,
     propositions_of,
     translate,
 )
@@ -40,6 +41,7 @@ __all__ = [
     "MAX_TABLE_PROPOSITIONS",
     "TranslationLimitError",
     "UnsatisfiableFormulaError",
+    "proposition_polarities",
     "propositions_of",
     "translate",
 ]

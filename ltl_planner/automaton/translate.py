@@ -6,9 +6,9 @@ from ltl_planner.automaton.bdd import BddManager
 from ltl_planner.automaton.deadline import Deadline
 from ltl_planner.automaton.dfa import Dfa, compute_levels
 from ltl_planner.automaton.exceptions import TranslationLimitError
-from ltl_planner.automaton.formula import AND, AP, OR, RELEASE, UNTIL, FormulaBuilder, Node
+from ltl_planner.automaton.formula import AND, AP, LITERAL, OR, RELEASE, UNTIL, FormulaBuilder, Node
 from ltl_planner.automaton.minimize import minimize
-from ltl_planner.automaton.normal_form import to_nnf
+from ltl_planner.automaton.normal_form import reachable_nodes, to_nnf
 from ltl_planner.automaton.parser import parse
 from ltl_planner.automaton.product import AND as product_and
 from ltl_planner.automaton.product import OR as product_or
@@ -43,6 +43,25 @@ def propositions_of(formula: str) -> tuple:
     builder = FormulaBuilder()
     parse(formula, builder)
     return tuple(dict.fromkeys(n.name for n in builder.nodes if n.kind == AP))
+
+
+def proposition_polarities(formula: str) -> dict:
+    """For each proposition of ``formula``, the signs it occurs with in negation normal form.
+
+    ``{"obs": frozenset({False})}`` means ``obs`` only ever occurs negated (e.g. ``G !obs``): the
+    task is never helped by ``obs`` holding. The planner uses this to keep a margin from regions a
+    task only avoids and to aim inside regions it only seeks.
+
+    Raises:
+        LtlSyntaxError: the formula does not parse (with the column).
+    """
+    builder = FormulaBuilder()
+    nnf = to_nnf(parse(formula, builder), builder)
+    signs: dict = {}
+    for node in reachable_nodes(nnf):
+        if node.kind == LITERAL:
+            signs.setdefault(node.name, set()).add(bool(node.positive))
+    return {name: frozenset(found) for name, found in signs.items()}
 
 
 def translate(formula: str, timeout_s: float = DEFAULT_TIMEOUT_S) -> Dfa:
