@@ -1,7 +1,9 @@
 """``ltl_walk SCENARIO [--json] [--gui]``: closed-loop walking scenarios in PyBullet, no ROS.
 
 Scenarios: flat10 (paper Fig. 9), stairs4 (Fig. 10), turns30 (30 steps, ±0.3 rad heading
-changes and a level change), env1 (the planner's env1 plan for φ1, ltl_locomotion.walk_env1).
+changes and a level change), env1 (the planner's env1 plan for φ1, ltl_locomotion.walk_env1), and
+ENV:TASK such as env3:phi1 (the planner's robot-paced plan of a task of config/tasks.yaml on an
+environment of config/environments, walked the same way as env1).
 With --json the last output line is a JSON object with steps_completed (planned steps),
 balance_steps (steps in place after the plan), fell, fall_detail, com_rms_m, foot_error_m,
 qp_p50_ms, qp_p99_ms, tick_p50_ms, tick_p99_ms, safe_command_ticks, sim_time_s, wall_time_s,
@@ -243,8 +245,38 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
     )
 
 
+def parse_scenario_name(name: str) -> str | tuple[str, str]:
+    """``name`` if it is one of SCENARIOS, else its (environment, task) pair for ``ENV:TASK``.
+
+    Raises:
+        argparse.ArgumentTypeError: neither, or an environment or task the config does not have.
+    """
+    if name in SCENARIOS:
+        return name
+    from ltl_locomotion.config_paths import config_directory  # noqa: PLC0415
+    import yaml  # noqa: PLC0415
+
+    environment, _, task = name.partition(":")
+    if not task:
+        raise argparse.ArgumentTypeError(f"{name!r}: expected one of {', '.join(SCENARIOS)} or ENV:TASK such as env3:phi1")
+    environments = sorted(p.stem for p in (config_directory() / "environments").glob("*.yaml"))
+    if environment not in environments:
+        raise argparse.ArgumentTypeError(
+            f"{name!r}: environment {environment!r} is not in config/environments ({', '.join(environments)}); fix: use one of them")
+    tasks = yaml.safe_load((config_directory() / "tasks.yaml").read_text())
+    if task not in tasks:
+        raise argparse.ArgumentTypeError(
+            f"{name!r}: task {task!r} is not in config/tasks.yaml ({', '.join(tasks)}); fix: use one of them")
+    return environment, task
+
+
 def build_scenario(name: str) -> Scenario:
-    """The Scenario called ``name`` (one of SCENARIOS)."""
+    """The Scenario called ``name`` (one of SCENARIOS, or ENV:TASK: parse_scenario_name)."""
+    parsed = parse_scenario_name(name)
+    if isinstance(parsed, tuple):
+        from ltl_locomotion.walk_env1 import task_scenario  # noqa: PLC0415 (needs the planner)
+
+        return task_scenario(*parsed)
     if name == "flat10":
         return flat_scenario()
     if name == "stairs4":
@@ -280,7 +312,8 @@ def format_step_table(reports: list[StepReport]) -> str:
 def main(argv: list[str] | None = None) -> int:
     """Console entry point ``ltl_walk``; returns 0 when the robot did not fall."""
     parser = argparse.ArgumentParser(prog="ltl_walk", description=__doc__.splitlines()[0])
-    parser.add_argument("scenario", choices=SCENARIOS)
+    parser.add_argument("scenario", type=lambda text: (parse_scenario_name(text), text)[1],
+                        help=f"one of {', '.join(SCENARIOS)}, or ENV:TASK such as env3:phi1")
     parser.add_argument("--json", action="store_true", help="print a JSON summary as the last line")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet viewer")
     args = parser.parse_args(argv)

@@ -1,4 +1,4 @@
-"""The ``env1`` scenario of ``ltl_walk``: the planner's whole env1 plan for φ1, tracked to the end.
+"""The ``env1`` and ``ENV:TASK`` scenarios of ``ltl_walk``: the planner's whole plan of a task, tracked to the end.
 
 ``ltl_planner.planner.plan`` (Sec. V) gives p_0 .. p_K on the CoM line with headings ψ_k, the step
 times t_k, ζ_k, t_{k+1} and the CoM samples. In the paper's prismatic-pendulum primitive the CoM is
@@ -93,28 +93,47 @@ def env1_scenario(
     com_height_override_m: float | None = None, robot_paced: bool = True,
 ):
     """Plan φ1 on env1 with the planner and wrap it as an ltl_walk Scenario."""
+    return task_scenario("env1", task, scenario, time_scale, keyframe_bounds, com_height_override_m, robot_paced)
+
+
+def task_scenario(
+    environment_name: str, task: str = "phi1", scenario: str = "scn1", time_scale: float = 1.0,
+    keyframe_bounds: bool = False, com_height_override_m: float | None = None, robot_paced: bool = True,
+    footholds: FootholdModel | None = None,
+):
+    """Plan ``task`` (a name in config/tasks.yaml) on ``environment_name`` (config/environments) with
+    the planner and wrap it as an ltl_walk Scenario named ``ENV:TASK`` (``env1`` for env1 φ1).
+
+    ``footholds``: the foothold model to plan and convert with (None: FootholdModel() defaults);
+    only robot-paced plans use it.
+
+    Raises:
+        LtlLocomotionError: an unknown task, or the planner found no plan.
+    """
+    from ltl_locomotion.exceptions import LtlLocomotionError  # noqa: PLC0415
     from ltl_locomotion.walk import Scenario  # noqa: PLC0415 (walk imports this module lazily)
     from ltl_planner.environment import Environment  # noqa: PLC0415
     from ltl_planner.planner import plan  # noqa: PLC0415
 
-    environment = Environment.from_yaml(resolve_environment("env1"))
-    formula = yaml.safe_load((config_directory() / "tasks.yaml").read_text())[task]
+    environment = Environment.from_yaml(resolve_environment(environment_name))
+    tasks = yaml.safe_load((config_directory() / "tasks.yaml").read_text())
+    if task not in tasks:
+        raise LtlLocomotionError(f"task {task!r} is not in config/tasks.yaml ({', '.join(tasks)}); fix: use one of them")
     # Robot-paced: the planner checks this robot's feet (ltl_planner/environment/footholds.py).
-    footholds = FootholdModel() if robot_paced else None
-    result = plan(environment, formula, scenario=scenario, timeout_s=120.0, footholds=footholds)
+    model = (footholds if footholds is not None else FootholdModel()) if robot_paced else None
+    result = plan(environment, tasks[task], scenario=scenario, timeout_s=120.0, footholds=model)
     if result.status != "succeeded":
-        from ltl_locomotion.exceptions import LtlLocomotionError  # noqa: PLC0415
-
         raise LtlLocomotionError(
-            f"the planner did not find an env1 plan for {task} ({result.status}: {result.reason}); "
+            f"the planner did not find an {environment_name} plan for {task} ({result.status}: {result.reason}); "
             "fix the planner or the task before walking it"
         )
     if robot_paced:
-        walking_plan = robot_paced_plan_from_result(result, environment, footholds)
+        walking_plan = robot_paced_plan_from_result(result, environment, model)
     else:
         walking_plan = walking_plan_from_result(result, environment, time_scale, keyframe_bounds, com_height_override_m)
     config = ENV1_CONTROLLER_CONFIG if robot_paced else None
-    return Scenario("env1", terrain_from_environment(environment), walking_plan, config)
+    name = "env1" if (environment_name, task) == ("env1", "phi1") else f"{environment_name}:{task}"
+    return Scenario(name, terrain_from_environment(environment), walking_plan, config)
 
 
 def robot_paced_plan_from_result(result, environment, footholds: FootholdModel | None = None, **options) -> WalkingPlan:

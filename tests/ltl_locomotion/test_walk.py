@@ -42,3 +42,32 @@ def test_env1_paced_footholds_stand_flat_and_the_com_rises_with_the_stair():
     z = dict(zip(np.round(risen[:, 0], 2), risen[:, 3]))
     assert z[0.5] == 0.7 and abs(z[0.75] - 0.775) < 1e-9 and abs(z[0.99] - 0.7 - 0.15) < 1e-3
     assert z[1.2] == 0.7  # the rows after the step up are not changed again
+
+
+def test_ltl_walk_takes_env_task_names_checked_against_the_config():
+    import argparse
+
+    import pytest
+
+    from ltl_locomotion.walk import main, parse_scenario_name
+
+    assert parse_scenario_name("flat10") == "flat10" and parse_scenario_name("env1") == "env1"
+    assert parse_scenario_name("env3:phi1") == ("env3", "phi1")
+    with pytest.raises(argparse.ArgumentTypeError, match=r"environment 'env9' is not in config/environments"):
+        parse_scenario_name("env9:phi1")
+    with pytest.raises(argparse.ArgumentTypeError, match=r"task 'phi9' is not in config/tasks.yaml"):
+        parse_scenario_name("env3:phi9")
+    with pytest.raises(argparse.ArgumentTypeError, match=r"ENV:TASK such as env3:phi1"):
+        parse_scenario_name("env3")
+    with pytest.raises(SystemExit):
+        main(["env3:phi9"])
+
+
+def test_env3_phi1_scenario_walks_the_foothold_model_plan():
+    from ltl_locomotion.walk import build_scenario
+
+    scenario = build_scenario("env3:phi1")
+    assert scenario.name == "env3:phi1"
+    # Robot-paced: ~2 robot steps per planner step, every foot admissible for the walk's model.
+    assert scenario.plan.step_count > 200
+    assert scenario.plan.foothold_admissible is not None
