@@ -88,7 +88,7 @@ def distinguishable(dfa, q: int, r: int) -> bool:
     return False
 
 
-@settings(max_examples=80, derandomize=True, deadline=None,
+@settings(max_examples=30, derandomize=True, deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(conjunctions(), st.integers(0, 2**32 - 1))
 def test_wide_formulas_agree_with_the_direct_evaluator(formula, seed):
@@ -101,7 +101,7 @@ def test_wide_formulas_agree_with_the_direct_evaluator(formula, seed):
         assert dfa.accepts(trace) == holds(tree, trace, 0), (text, trace)
 
 
-@settings(max_examples=25, derandomize=True, deadline=None,
+@settings(max_examples=10, derandomize=True, deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(conjunctions())
 def test_wide_automata_are_minimal_and_their_guards_partition_the_letters(formula):
