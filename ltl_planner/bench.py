@@ -25,12 +25,12 @@ import resource
 import time
 from pathlib import Path
 
+from ltl_planner.config_files import resolve
 from ltl_planner.environment import Environment
 from ltl_planner.environment.footholds import FootholdModel, check_plan
+from ltl_planner.exceptions import PlannerUsageError
 from ltl_planner.planner import plan
 from ltl_planner.tasks import load_tasks
-from ltl_planner.config_files import resolve
-from ltl_planner.exceptions import PlannerUsageError
 
 # Table I of the paper: (cost, expanded nodes, planning time [s]); None = infeasible / not given.
 PAPER = {

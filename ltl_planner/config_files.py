@@ -11,7 +11,7 @@ def config_directory() -> Path:
     if source.is_dir():
         return source
     try:
-        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory  # noqa: PLC0415 (optional: only a ROS install has it)
     except ImportError:
         return source
     try:

@@ -10,6 +10,7 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
+from ltl_planner.environment.environment import Environment
 from ltl_planner.messages import WORLD_FRAME_ID, box_marker
 
 # Region colour names of environment files, RGB in [0, 1].
@@ -42,7 +43,6 @@ _REGION_THICKNESS_M = 0.01
 
 def load_environment(path):
     """Load and validate an environment file (``Environment.from_yaml``)."""
-    from ltl_planner.environment.environment import Environment
 
     return Environment.from_yaml(path)
 

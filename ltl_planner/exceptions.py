@@ -32,7 +32,8 @@ class EnvironmentConfigError(ConfigError):
 
 
 class FootholdConfigError(ConfigError):
-    """A foothold model section (ltl_planner.environment.footholds, e.g. in config/params/planner_node.yaml) is invalid."""
+    """A foothold model section (ltl_planner.environment.footholds, e.g. in
+    config/params/planner_node.yaml) is invalid."""
 
 
 class KeyframeRuleConfigError(ConfigError):

@@ -3,15 +3,16 @@
 Frame of every stamped message: ``world`` (WORLD_FRAME_ID).
 """
 
+import json
 import math
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, Vector3
-from ltl_locomotion_msgs.msg import ComSample, ComTrajectory, Footstep, FootstepPlan, PlannerStatus
 from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
+from ltl_locomotion_msgs.msg import ComSample, ComTrajectory, Footstep, FootstepPlan, PlannerStatus
 from ltl_planner.plan_outcome import PlanOutcome
 
 WORLD_FRAME_ID = "world"
@@ -207,6 +208,5 @@ def box_marker(
 
 def environment_description(name: str, path: str) -> str:
     """The /planner/environment text: JSON ``{"name": NAME, "path": PATH}`` of the loaded environment."""
-    import json
 
     return json.dumps({"name": name, "path": path})

@@ -7,6 +7,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ltl_planner.exceptions import PlannerUsageError
+
 # PlannerStatus.state values (ltl_locomotion_msgs/msg/PlannerStatus.msg).
 PLANNING = "planning"
 SUCCEEDED = "succeeded"
@@ -108,8 +110,6 @@ def with_first_foot(outcome: PlanOutcome, first_foot: int) -> PlanOutcome:
     the CoM line and always starts on LEFT; a plan from a step boundary of a walk must start on
     the foot that touches down there (docs/preemption.md). Positions are unchanged."""
     if first_foot not in (LEFT, RIGHT):
-        from ltl_planner.exceptions import PlannerUsageError
-
         raise PlannerUsageError(f"first_foot = {first_foot!r} must be LEFT ({LEFT}) or RIGHT ({RIGHT}); fix the start")
     if not outcome.steps or outcome.steps[0].foot == first_foot:
         return outcome

@@ -12,8 +12,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ltl_planner.automaton import proposition_polarities
+from ltl_planner.automaton import proposition_polarities, translate
 from ltl_planner.config_files import resolve
+from ltl_planner.environment import Environment
 from ltl_planner.environment.footholds import Contact, FootholdModel, start_admissible
 from ltl_planner.environment.region_margins import with_task_region_margins
 from ltl_planner.exceptions import PlannerUsageError, UnknownPropositionError
@@ -21,6 +22,7 @@ from ltl_planner.primitives.library import PrimitiveLibrary
 from ltl_planner.primitives.primitive import to_world
 from ltl_planner.rules import KeyframeRules
 from ltl_planner.search.astar import astar
+from ltl_planner.search.compiled import CompiledSearch, load_core
 from ltl_planner.search.heuristic import GridHeuristic
 from ltl_planner.search.lattice import Lattice
 from ltl_planner.search.successors import AutomatonRunner, SearchNode, SuccessorGenerator
@@ -120,8 +122,6 @@ class PlanningProblem:
 
 
 def _translate(formula):
-    from ltl_planner.automaton import translate
-
     return translate(formula) if isinstance(formula, str) else formula
 
 
@@ -133,8 +133,6 @@ def build_problem(env, formula, scenario="scn1", sample_period_s: float = 0.02,
     paper's contact-point check (Table I)."""
     started = time.perf_counter()
     if isinstance(env, (str,)) or hasattr(env, "__fspath__"):
-        from ltl_planner.environment import Environment
-
         env = Environment.from_yaml(resolve(env, "environments"))
     dfa = _translate(formula)
     unknown = set(dfa.propositions) - set(env.propositions)
@@ -211,8 +209,6 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
     if engine not in ENGINES:
         raise PlannerUsageError(f"unknown engine {engine!r}; expected one of {', '.join(ENGINES)}")
     if engine == "compiled":
-        from ltl_planner.search.compiled import load_core
-
         load_core()  # a missing build is an error before any work, with the fix in its message
     started = time.perf_counter()
     if problem is None:
@@ -239,8 +235,6 @@ def plan(env, formula, scenario="scn1", heuristic: str = "levelset", timeout_s: 
         default_lattice = Lattice() if model is None else ROBOT_LATTICE
         lattice = (lattice or default_lattice) if duplicate_detection else None
         if engine == "compiled":
-            from ltl_planner.search.compiled import CompiledSearch
-
             search = CompiledSearch(problem, heuristic, turn is not None, lattice)
             outcome = search.run(start, timeout_s=remaining, max_expansions=max_expansions, should_stop=should_stop)
         else:

@@ -19,20 +19,31 @@ clock) is ignored and the task is planned from the environment's start pose.
 
 import sys
 import threading
+from dataclasses import fields
+from pathlib import Path
 
 import rclpy
+from nav_msgs.msg import Path as PathMsg
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
+from ltl_locomotion.config_paths import config_directory, resolve_environment
+from ltl_locomotion.exceptions import ConfigPathError, LtlLocomotionError, ParameterConfigError
+from ltl_locomotion.node_help import exit_if_help_requested
+from ltl_locomotion.parameters_node import declare, params_files
+from ltl_locomotion.stop_signals import install_stop_handlers
 from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus, StepBoundary
 from ltl_planner import messages
+from ltl_planner.environment.footholds import DEFAULT_FOOTHOLD_MODEL, FOOTHOLD_FIELD_RULES, FootholdModel
+from ltl_planner.environment_markers import environment_markers, load_environment
+from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.plan_outcome import FAILED, PLANNING, PREEMPTED, REJECTED, SUCCEEDED, PlanOutcome
 from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
-from nav_msgs.msg import Path
-from visualization_msgs.msg import MarkerArray
+from qp_controller.gait.conversion import start_contact_xy
 
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # Status keeps a history of 100: a burst of tasks (each answered twice) must not overwrite statuses a
@@ -49,10 +60,6 @@ STOP_POLL_PERIOD_S = 0.1
 
 
 def _scenario_exists(scenario: str) -> bool:
-    from pathlib import Path
-
-    from ltl_locomotion.config_paths import config_directory
-
     return Path(scenario).is_file() or (config_directory() / "keyframe_rules" / f"{scenario}.yaml").is_file()
 
 
@@ -62,9 +69,6 @@ def _declare_footholds(node, declare):
     Defaults are FootholdModel's (the one source of the numbers); a parameter file overrides a field
     with ``footholds: {level_margin_m: 0.08}``. Each value is checked against its range at start.
     """
-    from dataclasses import fields
-
-    from ltl_planner.environment.footholds import DEFAULT_FOOTHOLD_MODEL, FOOTHOLD_FIELD_RULES, FootholdModel
 
     enabled = declare(node, "plan_footholds", True,
                       "true (plan the robot's feet, ltl_planner/environment/footholds.py) or false (the "
@@ -83,8 +87,8 @@ class PlannerNode(Node):
 
     def __init__(self):
         super().__init__("planner_node")
-        from ltl_locomotion.parameters_node import declare
-        from ltl_planner.planner import HEURISTICS
+        # Not at the top: the planner loads scipy (~2 s), and main installs the stop handlers first.
+        from ltl_planner.planner import HEURISTICS  # noqa: PLC0415 (start-up: after the stop handlers)
 
         environment_name = declare(self, "environment", "env1", "a name in config/environments or a YAML path")
         scenario = declare(self, "scenario", "scn1", "scn1, scn2 or a keyframe rule file path",
@@ -106,12 +110,6 @@ class PlannerNode(Node):
         self._max_replans = declare(self, "max_late_replans", 3, "a number of re-plans such as 3",
                                     rule=lambda value: value >= 0, rule_text=">= 0")
 
-        from ltl_locomotion.config_paths import resolve_environment
-        from ltl_planner.environment_markers import environment_markers, load_environment
-
-        from ltl_locomotion.exceptions import ConfigPathError, ParameterConfigError
-        from ltl_locomotion.parameters_node import params_files
-
         try:
             environment_path = resolve_environment(environment_name)
         except ConfigPathError as error:
@@ -126,7 +124,7 @@ class PlannerNode(Node):
         self._status_publisher = self.create_publisher(PlannerStatus, "/planner/status", STATUS_QOS)
         self._footsteps_publisher = self.create_publisher(FootstepPlan, "/plan/footsteps", LATCHED_QOS)
         self._com_publisher = self.create_publisher(ComTrajectory, "/plan/com_trajectory", LATCHED_QOS)
-        self._path_publisher = self.create_publisher(Path, "/plan/com_path", LATCHED_QOS)
+        self._path_publisher = self.create_publisher(PathMsg, "/plan/com_path", LATCHED_QOS)
         self._environment_markers_publisher = self.create_publisher(MarkerArray, "/viz/environment", LATCHED_QOS)
         self._plan_markers_publisher = self.create_publisher(MarkerArray, "/viz/plan", LATCHED_QOS)
         self._environment_markers_publisher.publish(
@@ -205,8 +203,8 @@ class PlannerNode(Node):
                       f"(touchdown expected at t = {boundary.touchdown_time_s:.3f} s)")
             self.get_logger().info(
                 f"task {job_id}: the robot is walking; planning from step boundary {start.touchdown_index}: "
-                f"p_0 = ({start.position_xy[0]:.3f}, {start.position_xy[1]:.3f}) m, heading {start.heading_rad:.3f} rad, "
-                f"touchdown expected at t = {boundary.touchdown_time_s:.3f} s"
+                f"p_0 = ({start.position_xy[0]:.3f}, {start.position_xy[1]:.3f}) m, heading "
+                f"{start.heading_rad:.3f} rad, touchdown expected at t = {boundary.touchdown_time_s:.3f} s"
             )
         self._publish_outcome(PlanOutcome(job_id, task, PLANNING, detail))
         with self._submit_lock:
@@ -289,7 +287,6 @@ class PlannerNode(Node):
 
 def replan_start_from_boundary(boundary: StepBoundary) -> ReplanStart:
     """ReplanStart of a StepBoundary message: p_0 on the CoM line beside the foot that touches down."""
-    from qp_controller.gait.conversion import start_contact_xy
 
     stance = boundary.stance_position
     return ReplanStart(
@@ -304,10 +301,6 @@ def replan_start_from_boundary(boundary: StepBoundary) -> ReplanStart:
 
 def main(args=None) -> int:
     """Run the planner node until SIGINT/SIGTERM."""
-    from ltl_locomotion.exceptions import LtlLocomotionError
-    from ltl_locomotion.node_help import exit_if_help_requested
-    from ltl_locomotion.stop_signals import install_stop_handlers
-    from ltl_planner.exceptions import LtlPlannerError
 
     exit_if_help_requested("planner_node", __doc__, None if args is None else list(args)[1:])
     stop_requested = install_stop_handlers()

@@ -12,13 +12,18 @@ order. Preemption is cooperative first: a CancelJob makes the running A* stop at
 ``should_stop`` poll, so a burst of tasks costs no process churn; a worker that does not finish the
 cancelled job within ``CANCEL_GRACE_S`` is killed and its queued jobs go to the warm standby.
 
-Run as ``python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURISTIC MEMORY_LIMIT_MB [BODY_CLEARANCE_M [FOOTHOLDS_JSON]]``.
+Run as::
+
+    python -m ltl_planner.planning_worker ENVIRONMENT_PATH SCENARIO HEURISTIC MEMORY_LIMIT_MB
+        [BODY_CLEARANCE_M [FOOTHOLDS_JSON]]
 """
 
+import ctypes
 import json
 import os
 import pickle
 import queue
+import resource
 import signal
 import struct
 import subprocess
@@ -27,6 +32,8 @@ import threading
 import time
 from dataclasses import asdict, dataclass, replace
 
+from ltl_planner.environment.footholds import foothold_model_from_mapping
+from ltl_planner.environment.parts import StartPose
 from ltl_planner.plan_outcome import FAILED, PREEMPTED, SUCCEEDED, PlanOutcome, with_first_foot
 
 _LENGTH = struct.Struct("<Q")
@@ -69,7 +76,6 @@ class ReplanStart:
 
     def start_pose(self):
         """The environment StartPose of this start."""
-        from ltl_planner.environment.environment import StartPose
 
         return StartPose(tuple(self.position_xy), float(self.heading_rad), float(self.com_height_m),
                          float(self.com_speed_mps))
@@ -142,7 +148,8 @@ class PlanningProcess:
     """One worker process; jobs submitted are answered in order through ``on_outcome``."""
 
     def __init__(self, config: WorkerConfig, on_outcome, on_exit):
-        """Start the child. ``on_outcome(process, outcome)`` and ``on_exit(process, exit_code)`` run in a reader thread."""
+        """Start the child. ``on_outcome(process, outcome)`` and ``on_exit(process, exit_code)`` run in a
+        reader thread."""
         self.config = config
         self._on_outcome = on_outcome
         self._on_exit = on_exit
@@ -358,7 +365,6 @@ class PlanningWorker:
 
 def _die_with_parent(parent_pid: int) -> None:
     # Mid-search we do not read stdin, so EOF alone would let a worker outlive a SIGKILLed node.
-    import ctypes
 
     try:
         ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
@@ -371,7 +377,6 @@ def _die_with_parent(parent_pid: int) -> None:
 def _limit_memory(memory_limit_mb: int) -> None:
     if memory_limit_mb <= 0:
         return
-    import resource
 
     limit_bytes = memory_limit_mb * 1024 * 1024
     resource.setrlimit(resource.RLIMIT_AS, (limit_bytes, limit_bytes))
@@ -410,9 +415,9 @@ def worker_main(argv: list) -> int:
                 jobs.put(frame)
 
     threading.Thread(target=read_frames, name="planning-worker-frames", daemon=True).start()
-    from ltl_planner.task_solver import TaskSolver
-
-    from ltl_planner.environment.footholds import foothold_model_from_mapping
+    # The planner (scipy) loads for ~2 s: in the worker only, once its frame reader runs, and never in
+    # the node that imports this module to spawn workers.
+    from ltl_planner.task_solver import TaskSolver  # noqa: PLC0415 (start-up: the worker's, after its reader)
 
     footholds = None if footholds_json == "none" else foothold_model_from_mapping(
         json.loads(footholds_json), "<planner_node parameters>")
@@ -434,7 +439,8 @@ def worker_main(argv: list) -> int:
             outcome = PlanOutcome(job.job_id, job.task, PREEMPTED, "cancelled before it started")
         else:
             # A job from a step boundary plans from there (TaskSolver plans from its environment's start).
-            solver.environment = environment if job.start is None else replace(environment, start=job.start.start_pose())
+            solver.environment = environment if job.start is None else replace(environment,
+                                                                               start=job.start.start_pose())
             try:
                 outcome = solver.solve(job.job_id, job.task, should_stop=should_stop)
                 if job.start is not None and outcome.state == SUCCEEDED:

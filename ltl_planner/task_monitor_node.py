@@ -17,8 +17,15 @@ from geometry_msgs.msg import PointStamped
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from ltl_locomotion.config_paths import resolve_environment
+from ltl_locomotion.exceptions import LtlLocomotionError
+from ltl_locomotion.node_main import run_take_loop_node
+from ltl_locomotion.parameters_node import declare
 from ltl_locomotion.take_loop_node import TakeLoop
 from ltl_locomotion_msgs.msg import ControllerDiagnostics, FootstepPlan, TaskProgress
+from ltl_planner.automaton import AutomatonError, translate
+from ltl_planner.environment_markers import load_environment
+from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.monitor import PENDING, TaskMonitor
 
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -31,24 +38,23 @@ class TaskMonitorNode(Node):
 
     def __init__(self):
         super().__init__("task_monitor")
-        from ltl_locomotion.parameters_node import declare
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
         declare(self, "environment", "env1", "a name in config/environments or a YAML path")
         declare(self, "sample_stride", 10, "every n-th CoM sample, n >= 1", rule=lambda value: value >= 1,
                 rule_text=">= 1")
-        from ltl_locomotion.config_paths import resolve_environment
-        from ltl_planner.environment_markers import load_environment
 
         self._environment = load_environment(resolve_environment(str(self.get_parameter("environment").value)))
         self._sample_stride = max(1, int(self.get_parameter("sample_stride").value))
         self._progress_publisher = self.create_publisher(TaskProgress, "/task/progress", 10)
-        self._plan_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", lambda _m: None, LATCHED_QOS)
+        self._plan_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", lambda _m: None,
+                                                           LATCHED_QOS)
         self._com_subscription = self.create_subscription(PointStamped, "/sim/com", lambda _m: None, STREAM_QOS)
         self._diagnostics_subscription = self.create_subscription(
             ControllerDiagnostics, "/controller/diagnostics", lambda _m: None, STREAM_QOS
         )
-        self._take_loop = TakeLoop(self, [self._plan_subscription, self._com_subscription, self._diagnostics_subscription])
+        self._take_loop = TakeLoop(self, [self._plan_subscription, self._com_subscription,
+                                          self._diagnostics_subscription])
         self._monitor = None
         self._samples_seen = 0
         self._step_index = None
@@ -65,8 +71,6 @@ class TaskMonitorNode(Node):
                                        float(com_position_in_world[2]))
 
     def _start_task(self, plan: FootstepPlan) -> None:
-        from ltl_planner.automaton import AutomatonError, translate
-
         try:
             dfa = translate(plan.task)
         except AutomatonError as error:
@@ -124,9 +128,6 @@ class TaskMonitorNode(Node):
 
 def main(args=None) -> int:
     """Run the task monitor until SIGINT/SIGTERM."""
-    from ltl_locomotion.exceptions import LtlLocomotionError
-    from ltl_locomotion.node_main import run_take_loop_node
-    from ltl_planner.exceptions import LtlPlannerError
 
     return run_take_loop_node("task_monitor", TaskMonitorNode, (LtlPlannerError, LtlLocomotionError), args, __doc__)
 

@@ -14,7 +14,10 @@ import re
 import time
 
 from ltl_planner.automaton import AutomatonError, LtlSyntaxError, propositions_of, translate
+from ltl_planner.environment.environment import Environment
+from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.plan_outcome import FAILED, INFEASIBLE, REJECTED, SUCCEEDED, PlanOutcome
+from ltl_planner.planner import plan
 from ltl_planner.planner_result_adapter import outcome_from_planner_result
 
 
@@ -43,8 +46,6 @@ class TaskSolver:
 
     def __init__(self, environment_path: str, scenario: str, heuristic: str, timeout_s: float = 60.0,
                  footholds=None):
-        from ltl_planner.environment.environment import Environment
-
         self.environment = Environment.from_yaml(environment_path)
         # The robot's FootholdModel (ltl_planner.environment.footholds); None: the paper's contact point.
         self.footholds = footholds
@@ -89,8 +90,6 @@ class TaskSolver:
                 INFEASIBLE, "no trace satisfies the task (its automaton's initial state is a sink)",
                 automaton_states=dfa.num_states,
             )
-        from ltl_planner.exceptions import LtlPlannerError
-        from ltl_planner.planner import plan
 
         try:
             result = plan(self.environment, dfa, scenario=self.scenario, heuristic=self.heuristic,

@@ -5,8 +5,8 @@ from functools import cached_property
 
 from ltl_planner.automaton.deadline import Deadline
 from ltl_planner.automaton.exceptions import AutomatonUsageError, UnsatisfiableFormulaError
+from ltl_planner.automaton.render import to_dot, to_hoa, to_text
 from ltl_planner.automaton.transitions import DENSE_STEP_PROPOSITIONS, TransitionDiagram
-
 
 MAX_TABLE_PROPOSITIONS = 16
 """Most propositions for which :attr:`Dfa.table` (2^|AP| columns per state) is built."""
@@ -249,19 +249,16 @@ class Dfa:
 
     def to_dot(self) -> str:
         """Graphviz text with guards written as Boolean formulas (like paper Fig. 2)."""
-        from ltl_planner.automaton.render import to_dot
 
         return to_dot(self)
 
     def to_hoa(self) -> str:
         """HOA v1 text (state-based acceptance; readable by Spot's autfilt)."""
-        from ltl_planner.automaton.render import to_hoa
 
         return to_hoa(self)
 
     def to_text(self) -> str:
         """Human-readable listing: states, accepting/sink/level, symbolic edges."""
-        from ltl_planner.automaton.render import to_text
 
         return to_text(self)
 

@@ -49,10 +49,10 @@ from ltl_planner.automaton.formula import (
     NEXT_WEAK,
     OR,
     RELEASE,
-    TRUE as TRUE_KIND,
     UNTIL,
     Node,
 )
+from ltl_planner.automaton.formula import TRUE as TRUE_KIND
 from ltl_planner.automaton.implication import ImplicationChecker
 from ltl_planner.automaton.normal_form import reachable_nodes
 

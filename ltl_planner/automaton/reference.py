@@ -188,9 +188,8 @@ def mona_translate(formula: str, propositions: tuple, timeout_s: float = 300.0) 
     """
     if not available():
         raise ReferenceToolError("mona/ltlf2dfa", "not installed", _INSTALL)
-    # Imported here: an optional benchmark extra, not a dependency.
-    from ltlf2dfa.base import MonaProgram
-    from ltlf2dfa.parser.ltlf import LTLfParser
+    from ltlf2dfa.base import MonaProgram  # noqa: PLC0415 (optional: a benchmark extra, not a dependency)
+    from ltlf2dfa.parser.ltlf import LTLfParser  # noqa: PLC0415 (optional: a benchmark extra)
 
     text = to_ltlf2dfa_text(formula, propositions)
     start = time.perf_counter()

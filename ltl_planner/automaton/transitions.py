@@ -5,11 +5,11 @@ diagrams instead cost what the automaton itself needs.  Each state q has a
 root *reference*; a reference ``r >= 0`` is an inner node that tests bit
 ``node_var[r]`` of the letter (bit i = proposition i) and continues with
 ``node_low[r]`` (bit clear) or ``node_high[r]`` (bit set); a reference ``r < 0``
-is the leaf "successor state ``~r``".  No bit is tested twice on a path, no inner node has two equal children (the diagram is reduced),
-so a state's diagram tests exactly the propositions its successor depends on
-and at most once each.  The tested bits follow the translation's variable order
-(propositions by first occurrence in the formula), not necessarily increasing.  Inner nodes are shared between states and numbered
-children first.
+is the leaf "successor state ``~r``".  No bit is tested twice on a path, no inner
+node has two equal children (the diagram is reduced), so a state's diagram tests exactly the
+propositions its successor depends on and at most once each.  The tested bits follow the translation's variable order
+(propositions by first occurrence in the formula), not necessarily increasing.
+Inner nodes are shared between states and numbered children first.
 """
 
 from dataclasses import dataclass

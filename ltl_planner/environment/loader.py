@@ -1,12 +1,11 @@
-"""Environment YAML -> Environment, validated key by key (schema in docs/planner.md)."""
+"""Environment YAML -> the fields of an Environment, validated key by key (schema in docs/planner.md);
+``Environment.from_yaml`` builds the Environment and runs check_environment on it."""
 
 import re
 from pathlib import Path
 
-from ltl_planner.environment.environment import (
-    Environment, Obstacle, Region, RobotLimits, StartPose,
-)
 from ltl_planner.environment.geometry import AxisBox, Polygon
+from ltl_planner.environment.parts import Obstacle, Region, RobotLimits, StartPose
 from ltl_planner.environment.terrain import DIRECTIONS, Level, Ramp, Stairs, Terrain
 from ltl_planner.exceptions import EnvironmentConfigError
 from ltl_planner.primitives.keyframe import KeyframeValues
@@ -18,8 +17,9 @@ _TOP_KEYS = ("name", "description", "world", "propositions", "start", "robot", "
 _KEYFRAME_KEYS = ("heading_change", "step_length", "apex_velocity", "apex_height", "switch_height")
 
 
-def load_environment(path: Path) -> Environment:
-    """Parse and validate one environment file (see module docstring)."""
+def read_environment(path: Path) -> tuple[dict, YamlReader]:
+    """The Environment fields of one file, each checked key by key (see module docstring), and the
+    reader that names the file and key in errors (check_environment needs it)."""
     data = load_yaml_mapping(path, EnvironmentConfigError)
     r = YamlReader(path, EnvironmentConfigError)
     r.mapping(data, "", "see docs/planner.md for the environment schema", _TOP_KEYS)
@@ -52,22 +52,27 @@ def load_environment(path: Path) -> Environment:
     robot = _robot(r, data.get("robot", {}))
     start = _start(r, r.require(data, "start", "", "add 'start: {position: [x, y], heading: rad}'"))
     keyframe_values = _keyframe_values(r, data.get("keyframe_values", {}))
-    env = Environment(name=name, bounds=bounds, propositions=tuple(sorted(set(props))), regions=regions,
-                      obstacles=obstacles, terrain=terrain, start=start, keyframe_values=keyframe_values,
-                      robot=robot, description=str(data.get("description", "")), source_path=str(path))
+    fields = dict(name=name, bounds=bounds, propositions=tuple(sorted(set(props))), regions=regions,
+                  obstacles=obstacles, terrain=terrain, start=start, keyframe_values=keyframe_values,
+                  robot=robot, description=str(data.get("description", "")), source_path=str(path))
+    return fields, r
+
+
+def check_environment(r: YamlReader, env) -> None:
+    """The checks that need the whole Environment ``env`` built from ``r``'s file: stairs the robot
+    can climb onto walkable landings, regions inside the world, a start clear of obstacles."""
     _check_stairs_reachable(r, env)
     _check_regions_inside_world(r, env)
-    if bool(env.in_collision(*start.position_xy)):
+    if bool(env.in_collision(*env.start.position_xy)):
         r.fail("start.position", "a point inside the world and clear of obstacles by robot.clearance_m",
-               list(start.position_xy), "move the start or the obstacle")
-    return env
+               list(env.start.position_xy), "move the start or the obstacle")
 
 
 # How far beyond a stair's first or last tread the terrain it connects to is read [m].
 _STAIR_LANDING_PROBE_M = 0.05
 
 
-def _check_stairs_reachable(r: YamlReader, env: Environment) -> None:
+def _check_stairs_reachable(r: YamlReader, env) -> None:
     # A stair the robot cannot climb, or whose ends meet no walkable surface, is a half-valid world:
     # the planner would search it in vain. Each |rise| and both landings within max_step_rise_m (eq. 1).
     max_rise_m = env.robot.max_step_rise_m
@@ -98,7 +103,7 @@ def _check_stairs_reachable(r: YamlReader, env: Environment) -> None:
                        "count, rise or base_height")
 
 
-def _check_regions_inside_world(r: YamlReader, env: Environment) -> None:
+def _check_regions_inside_world(r: YamlReader, env) -> None:
     # A region wholly outside the world can never be visited: its proposition could only be infeasible.
     world = env.bounds
     for i, region in enumerate(env.regions):

@@ -65,11 +65,11 @@ class MotionPrimitive:
         z(zeta_k) is measured above the straight line joining the two feet, so that on stairs the
         switch height keeps its meaning; z(t_{k+1}) is above the next foot (eq. 10).
         """
-        l = self.keyframe.step_length_m
+        length = self.keyframe.step_length_m
         x_s = self.switch.x_m
-        z_s = self.keyframe.switch_height_m + rise_m * x_s / l
+        z_s = self.keyframe.switch_height_m + rise_m * x_s / length
         gamma1 = (z_s - self.z0_m) / x_s
-        gamma2 = (rise_m + self.keyframe.apex_height_m - z_s) / (l - x_s)
+        gamma2 = (rise_m + self.keyframe.apex_height_m - z_s) / (length - x_s)
         return SurfacePlanes(gamma1, self.z0_m, gamma2, z_s - gamma2 * x_s)
 
     def heights(self, rise_m: float):

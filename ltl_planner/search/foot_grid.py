@@ -43,7 +43,8 @@ class FootGrid:
         for box in hazards:
             mixed |= (bx1 >= box.min_xy[0]) & (bx0 <= box.max_xy[0]) & (by1 >= box.min_xy[1]) & (by0 <= box.max_xy[1])
         inner = env.bounds.inflated(-clearance)
-        mixed |= ~((bx0 > inner.min_xy[0]) & (bx1 < inner.max_xy[0]) & (by0 > inner.min_xy[1]) & (by1 < inner.max_xy[1]))
+        mixed |= ~((bx0 > inner.min_xy[0]) & (bx1 < inner.max_xy[0])
+                   & (by0 > inner.min_xy[1]) & (by1 < inner.max_xy[1]))
         cx = lo[0] + (np.arange(self.nx) + 0.5) * bucket_m
         cy = lo[1] + (np.arange(self.ny) + 0.5) * bucket_m
         heights = env.height_at(*np.meshgrid(cx, cy, indexing="ij"))

@@ -5,7 +5,7 @@ import random
 
 import pytest
 
-from ltl_planner.automaton import translate
+from ltl_planner.automaton import reference, translate
 from ltl_planner.automaton.bench import PROPS8, complete_tree
 from ltl_planner.automaton.exceptions import ReferenceToolError
 from ltl_planner.automaton.reference import (
@@ -20,10 +20,10 @@ EQ5 = "F red & F G yellow & G !green"
 # Output of `mona -q -u -w` (MONA 1.4-18, Debian) on ltlf2dfa 2.0.0's encoding of
 # to_ltlf2dfa_text(EQ5) (p0 = green, p1 = red, p2 = yellow), recorded once.
 MONA_EQ5_OUTPUT = """\
-DFA for formula with free variables: P1 P2 P0 
+DFA for formula with free variables: P1 P2 P0
 Initial state: 0
-Accepting states: 4 
-Rejecting states: 0 1 2 3 
+Accepting states: 4
+Rejecting states: 0 1 2 3
 
 Automaton has 5 states and 9 BDD-nodes
 Transitions:
@@ -97,8 +97,6 @@ def test_depth5_complete_until_release_tree_has_the_minimal_size_mona_finds():
 
 
 def test_missing_tools_give_the_install_commands(monkeypatch):
-    from ltl_planner.automaton import reference
-
     monkeypatch.setattr(reference.shutil, "which", lambda name: None)
     assert not reference.available()
     with pytest.raises(ReferenceToolError) as info:

@@ -99,7 +99,8 @@ def test_planner_node_on_a_half_valid_world_exits_non_zero_with_the_message(tmp_
 
 
 @pytest.mark.parametrize(("parameters", "expected"), [
-    ("timeout_s: sixty", "key 'planner_node.ros__parameters.timeout_s': expected a number, got 'sixty'; fix: a wall-clock"),
+    ("timeout_s: sixty",
+     "key 'planner_node.ros__parameters.timeout_s': expected a number, got 'sixty'; fix: a wall-clock"),
     ("timeout_s: -1.0", "key 'planner_node.ros__parameters.timeout_s': expected a number > 0, got -1.0"),
     ("environment: no_such_world", "key 'planner_node.ros__parameters.environment': expected a name in "
      "config/environments or an existing YAML path, got 'no_such_world'"),

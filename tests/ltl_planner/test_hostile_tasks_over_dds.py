@@ -19,6 +19,8 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ltl_locomotion"))
+import re
+
 from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
 from hostile_tasks import EXPECTED, hostile_tasks  # noqa: E402
 
@@ -64,7 +66,8 @@ class _StatusWaiter:
                     return statuses
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
-                    raise AssertionError(f"no final status within {timeout_s} s; saw {[(m.state, m.detail[:60]) for _, m in statuses]}")
+                    seen = [(m.state, m.detail[:60]) for _, m in statuses]
+                    raise AssertionError(f"no final status within {timeout_s} s; saw {seen}")
                 self.condition.wait(remaining)
 
 
@@ -121,7 +124,8 @@ def test_a_thousand_hostile_tasks_each_get_one_named_answer_and_the_node_stays_u
     assert "Traceback" not in process.text()
 
     total_statuses = len(client.statuses)
-    assert total_statuses == sum(len(statuses) for _, statuses, _ in answers), "a status arrived after its task's final one"
+    assert total_statuses == sum(len(statuses) for _, statuses, _ in answers), \
+        "a status arrived after its task's final one"
     by_kind = collections.defaultdict(collections.Counter)
     for task, statuses, finals in answers:
         # DDS strings are C strings: a NUL ends the task in transit (rosidl), so the planner sees
@@ -136,7 +140,8 @@ def test_a_thousand_hostile_tasks_each_get_one_named_answer_and_the_node_stays_u
         if not received.strip():
             assert "the task is empty" in final.detail, (task.kind, final.detail[:200])
         elif task.kind == "random_bytes":
-            assert "syntax error at column" in final.detail or "unknown propositions" in final.detail, final.detail[:200]
+            assert ("syntax error at column" in final.detail
+                    or "unknown propositions" in final.detail), final.detail[:200]
         elif final.state == "rejected":
             assert detail in final.detail, (task.kind, task.text[:80], final.detail[:300])
         by_kind[task.kind][final.state] += 1
@@ -159,7 +164,8 @@ def test_a_thousand_hostile_tasks_each_get_one_named_answer_and_the_node_stays_u
     worst_latency_s = max(first_status_latencies_s)
     print(f"\n{len(tasks)} tasks in {elapsed_s:.1f} s; states {dict((k, dict(v)) for k, v in by_kind.items())}")
     print(f"first-status latency p50 {sorted(first_status_latencies_s)[500] * 1e3:.1f} ms, "
-          f"max {worst_latency_s * 1e3:.1f} ms; RSS {rss_before_mb:.1f} -> peak {rss_peak_mb:.1f} -> {rss_after_mb:.1f} MiB")
+          f"max {worst_latency_s * 1e3:.1f} ms; RSS {rss_before_mb:.1f} -> peak {rss_peak_mb:.1f} -> "
+          f"{rss_after_mb:.1f} MiB")
     assert max(rss_peak_mb, rss_after_mb) - rss_before_mb < RSS_GROWTH_BOUND_MB
 
 
@@ -207,7 +213,6 @@ def test_the_thousand_sent_as_a_burst_each_get_exactly_one_final_status(planner_
           f"{burst_latencies_s[len(burst_latencies_s) // 2] * 1e3:.1f} ms, max {burst_latencies_s[-1] * 1e3:.1f} ms "
           f"over {len(burst_latencies_s)} tasks")
     # Exactly one final per task, counted per text (over-long texts share their shown prefix).
-    import re
 
     job_ids = [int(n) for n in re.findall(r"task (\d+) (?:planning|rejected)", process.text())]
     print(f"planner saw {len(set(job_ids))} tasks (last job id {max(job_ids, default=0)})")

@@ -15,7 +15,8 @@ def _outcome() -> PlanOutcome:
 def test_feet_are_swapped_when_the_plan_must_start_on_the_right():
     relabelled = with_first_foot(_outcome(), RIGHT)
     assert [step.foot for step in relabelled.steps] == [RIGHT, LEFT, RIGHT, LEFT]
-    assert [step.position_in_world for step in relabelled.steps] == [step.position_in_world for step in _outcome().steps]
+    assert ([step.position_in_world for step in relabelled.steps]
+            == [step.position_in_world for step in _outcome().steps])
 
 
 def test_a_plan_already_on_its_first_foot_is_returned_as_is():

@@ -15,6 +15,10 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ltl_locomotion"))
 from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from ltl_locomotion_msgs.msg import FootstepPlan, StepBoundary
 
 TASK = "F red & F G yellow & G !obs"
 PLANNER_READY = r"\[planner_node-\d+\] .*waiting for tasks on /task"
@@ -38,11 +42,6 @@ def late_planner():
 
 
 def test_a_plan_later_than_its_step_boundary_is_replanned_then_failed_with_the_fix(late_planner):
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    from rosgraph_msgs.msg import Clock
-
-    from ltl_locomotion_msgs.msg import FootstepPlan, StepBoundary
-
     process, client = late_planner
     node = client.node
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -11,6 +11,7 @@ from ltl_planner.environment import Environment
 from ltl_planner.planner import R_MATRIX, build_problem, plan
 from ltl_planner.search.successors import AutomatonRunner
 from ltl_planner.search.turn_bound import TurnBound
+from ltl_planner.tasks import load_tasks
 
 WORLD = """
     name: corridor
@@ -43,8 +44,6 @@ def test_facing_the_target_costs_nothing_and_a_u_turn_costs_about_pi(corridor):
 
 @pytest.mark.parametrize("task", ["phi1", "phi2"])
 def test_bound_never_exceeds_the_turning_a_plan_still_pays(task):
-    from ltl_planner.tasks import load_tasks
-
     env = Environment.from_yaml("config/environments/env1.yaml")
     formula = load_tasks()[task]
     problem = build_problem(env, formula, "scn1")

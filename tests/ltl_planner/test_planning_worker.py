@@ -1,11 +1,13 @@
 """PlanningWorker: real worker processes, real planner; outcomes bigger than a pipe buffer arrive whole."""
 
 import threading
+import time
 from pathlib import Path
 
 import pytest
 
-from ltl_planner.planning_worker import PlanningJob, PlanningWorker, WorkerConfig
+from ltl_planner.environment import Environment
+from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
 
 ENVIRONMENTS = Path(__file__).resolve().parents[2] / "config" / "environments"
 
@@ -64,7 +66,6 @@ def test_a_job_past_its_timeout_fails_by_name():
     planning = PlanningWorker(WorkerConfig(str(ENVIRONMENTS / "env3.yaml"), "scn2", "none", 4096), outcomes)
     try:
         planning.submit(PlanningJob(1, "F blue & F red & F G yellow & G !obs"), timeout_s=0.05)
-        import time
 
         deadline = time.monotonic() + 30
         while not outcomes.items and time.monotonic() < deadline:
@@ -91,8 +92,6 @@ def test_syntax_errors_and_unknown_propositions_are_rejected_in_the_worker(worke
 
 
 def test_a_job_from_a_step_boundary_plans_from_there_on_its_foot():
-    from ltl_planner.planning_worker import ReplanStart
-
     outcomes = _Outcomes()
     planning = PlanningWorker(WorkerConfig(str(ENVIRONMENTS / "test_small.yaml"), "scn1", "levelset", 4096), outcomes)
     try:
@@ -114,8 +113,6 @@ def test_a_job_from_a_step_boundary_plans_from_there_on_its_foot():
 
 
 def test_body_clearance_keeps_the_plan_that_far_from_obstacles():
-    from ltl_planner.environment import Environment
-
     env = Environment.from_yaml(ENVIRONMENTS / "env1.yaml")
     assert env.robot.clearance_m == 0.1
     task = "((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs"

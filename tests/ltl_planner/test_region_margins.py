@@ -5,8 +5,11 @@ import pytest
 
 from ltl_planner.automaton import proposition_polarities
 from ltl_planner.environment.environment import Environment
+from ltl_planner.environment.footholds import FootholdModel
 from ltl_planner.environment.geometry import AxisBox, Polygon
 from ltl_planner.environment.region_margins import offset_region_shape, with_task_region_margins
+from ltl_planner.planner import ROBOT_REGION_MARGIN_M, plan
+from ltl_planner.tasks import load_tasks
 
 
 def test_a_box_grows_and_shrinks_and_never_shrinks_past_a_quarter_of_its_width():
@@ -40,10 +43,6 @@ def test_regions_move_by_the_signs_their_proposition_occurs_with():
 
 
 def test_the_robot_plan_of_env1_phi1_keeps_the_margin_from_obs_and_ends_inside_yellow():
-    from ltl_planner.environment.footholds import FootholdModel
-    from ltl_planner.planner import ROBOT_REGION_MARGIN_M, plan
-    from ltl_planner.tasks import load_tasks
-
     env = Environment.from_yaml("config/environments/env1.yaml")
     result = plan(env, load_tasks()["phi1"], scenario="scn1", footholds=FootholdModel(), timeout_s=120.0)
     assert result.status == "succeeded", result.reason

@@ -186,7 +186,10 @@ ROBOT = FootholdModel()
 @pytest.mark.parametrize("name", ["env1", "env3", "ramped"])
 def test_foothold_port_matches_the_python_model(tmp_path, name):
     # step_ok of random steps near every terrain edge and obstacle: the C port against footholds.py.
-    env = _world(tmp_path, RAMPED, name) if name == "ramped" else Environment.from_yaml(f"config/environments/{name}.yaml")
+    if name == "ramped":
+        env = _world(tmp_path, RAMPED, name)
+    else:
+        env = Environment.from_yaml(f"config/environments/{name}.yaml")
     fm = foothold_map(env, ROBOT)
     rng = np.random.default_rng(3)
     lo, hi = np.array(env.bounds.min_xy), np.array(env.bounds.max_xy)
