@@ -27,11 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ltl_locomotion.walk import build_scenario, standing_posture
+from ltl_locomotion.walk import build_scenario
 from qp_controller import build_reference, model_terms
 from qp_controller import walking_controller as walking
 from qp_controller.build import build_qp
-from qp_controller.robot_model import load_robot_model
+from qp_controller.robot_model import load_robot_model, standing_posture
 from qp_controller.solve import SolverSettings, solve_qp
 from sim_bridge.fall_detection import detect_fall
 from sim_bridge.pybullet_backend import PyBulletBackend
@@ -121,7 +121,8 @@ def _timed(function: Callable, sink: list[float], cpu_sink: list[float]) -> Call
 @contextmanager
 def _instrumented(path: TickPath, sinks: dict[str, list[float]]) -> Iterator[None]:
     """Point the controller module at timed wrappers of ``path``'s functions; restore on exit."""
-    saved = {name: getattr(walking, name) for name in ("state_from_observation", "compute_model_terms", "build_qp", "solve_qp")}
+    saved = {name: getattr(walking, name) for name in ("state_from_observation", "compute_model_terms", "build_qp",
+                                                       "solve_qp")}
     for name in ("_state", "_terms", "QP build", "solve"):
         sinks[name], sinks[name + " cpu"] = [], []
     walking.state_from_observation = _timed(path.state_from_observation, sinks["_state"], sinks["_state cpu"])
@@ -217,14 +218,16 @@ def format_result(result: BenchResult) -> str:
         f"steps: {result.steps_completed}/{result.steps_planned}, statuses: {result.solver_statuses}, "
         f"max iterations: {result.max_iterations}",
         f"solver: {result.solver}",
-        f"{'stage [ms]':<18}{'wall p50':>9}{'p90':>8}{'p99':>8}{'max':>8}  |{'cpu p50':>8}{'p90':>8}{'p99':>8}{'max':>8}",
+        f"{'stage [ms]':<18}{'wall p50':>9}{'p90':>8}{'p99':>8}{'max':>8}"
+        f"  |{'cpu p50':>8}{'p90':>8}{'p99':>8}{'max':>8}",
     ]
     for stage in STAGES:
         row = f"{stage:<18}"
         for samples, sep in ((result.wall_s, ""), (result.cpu_s, "  |")):
             values = samples[stage] * 1e3
             p50, p90, p99 = np.percentile(values, [50, 90, 99]) if values.size else (np.nan,) * 3
-            row += f"{sep}{p50:{9 if not sep else 8}.3f}{p90:8.3f}{p99:8.3f}{values.max() if values.size else np.nan:8.3f}"
+            largest = values.max() if values.size else np.nan
+            row += f"{sep}{p50:{9 if not sep else 8}.3f}{p90:8.3f}{p99:8.3f}{largest:8.3f}"
         lines.append(row)
     lines.append(
         f"real-time factor: sim {result.sim_time_s:.3f} s / wall {result.wall_time_s:.3f} s = "

@@ -121,14 +121,14 @@ def qp_structure(
             friction_cone_constraint(layout, index, in_stance, friction_coefficient, max_normal_force_n)
             for index, in_stance in enumerate(stance)
         ]
-        uppers[stance] = _read_only(np.concatenate([r.u for r in rows] + [robot.effort_limit_nm, np.zeros(na)]))
+        uppers[stance] = _read_only(np.concatenate([r.upper for r in rows] + [robot.effort_limit_nm, np.zeros(na)]))
     inequalities = [
         friction_cone_constraint(layout, index, True, friction_coefficient, max_normal_force_n)
         for index in range(len(FEET))
     ]
     inequalities.append(torque_limit_constraint(layout, robot.effort_limit_nm))
     inequalities.append(joint_limit_constraint(layout, terms, robot.position_lower_rad, robot.position_upper_rad, 1.0))
-    lower = np.concatenate([rows.l for rows in inequalities[:-1]] + [np.zeros(na)])
+    lower = np.concatenate([rows.lower for rows in inequalities[:-1]] + [np.zeros(na)])
     equalities = [dynamics_constraint(layout, terms, FEET)]
     equalities += [foot_acceleration_constraint(layout, terms, foot, index, zero3) for index, foot in enumerate(FEET)]
     n_in = lower.size
@@ -189,7 +189,8 @@ def cached_qp_structure(
     return structure
 
 
-def build_qp(robot: RobotModel, terms: ModelTerms, references: TaskReferences, weights: QpWeights = QpWeights()) -> QpProblem:
+def build_qp(robot: RobotModel, terms: ModelTerms, references: TaskReferences,
+             weights: QpWeights = QpWeights()) -> QpProblem:
     """Assemble eq. (15): costs (15a) + added attitude/posture tasks, equalities (15b-15e),
     inequalities (15f-15h). Pure: same inputs give the same QpProblem (fresh H, g, A, b, l, u;
     C is a shared read-only constant). Equal to build_qp_reference to rounding."""
@@ -242,4 +243,5 @@ def build_qp_from_structure(
         robot.position_upper_rad,
         references.joint_limit_horizon_s,
     )
-    return QpProblem(layout=layout, H=H, g=g, A=A, b=b, C=structure.inequality_matrix, l=lower, u=upper)
+    return QpProblem(layout=layout, H=H, g=g, A=A, b=b, C=structure.inequality_matrix,
+                     lower=lower, upper=upper)

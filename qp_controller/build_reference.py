@@ -7,8 +7,11 @@ model_terms.py must produce the same numbers (tests/qp_controller/test_tick_equi
 it to 1e-9); ``python -m qp_controller.bench_tick`` times both.
 """
 
+import time
+
 import numpy as np
 import pinocchio as pin
+import proxsuite
 
 from qp_controller.constraints.dynamics import dynamics_constraint
 from qp_controller.constraints.foot_acceleration import foot_acceleration_constraint
@@ -21,6 +24,7 @@ from qp_controller.plan import FEET
 from qp_controller.problem import CostTerm, QpProblem, VariableLayout
 from qp_controller.references import QpWeights, TaskReferences
 from qp_controller.robot_model import RobotModel
+from qp_controller.solve import QpSolution, translate_status
 from qp_controller.tasks.base_orientation_task import base_orientation_task
 from qp_controller.tasks.com_task import com_task
 from qp_controller.tasks.foot_slack_task import foot_slack_task
@@ -66,7 +70,8 @@ def build_qp_reference(
     ]
     inequalities = [
         friction_cone_constraint(
-            layout, index, references.foot_in_stance[foot], references.friction_coefficient, references.max_normal_force_n
+            layout, index, references.foot_in_stance[foot], references.friction_coefficient,
+            references.max_normal_force_n
         )
         for index, foot in enumerate(FEET)
     ]
@@ -83,8 +88,8 @@ def build_qp_reference(
         A=np.vstack([rows.A for rows in equalities]),
         b=np.concatenate([rows.b for rows in equalities]),
         C=np.vstack([rows.C for rows in inequalities]),
-        l=np.concatenate([rows.l for rows in inequalities]),
-        u=np.concatenate([rows.u for rows in inequalities]),
+        lower=np.concatenate([rows.lower for rows in inequalities]),
+        upper=np.concatenate([rows.upper for rows in inequalities]),
     )
 
 
@@ -163,8 +168,6 @@ class OriginalProxQpSolver:
         self._shape: tuple[int, int, int] | None = None
 
     def _configure(self, problem: QpProblem) -> None:
-        import proxsuite  # noqa: PLC0415 (only the benchmark uses this class)
-
         n, n_eq, n_in = problem.H.shape[0], problem.A.shape[0], problem.C.shape[0]
         qp = proxsuite.proxqp.dense.QP(n, n_eq, n_in)
         qp.settings.eps_abs = 1e-6
@@ -173,22 +176,19 @@ class OriginalProxQpSolver:
         qp.settings.max_iter_in = 50
         qp.settings.verbose = False
         qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        qp.init(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
+        qp.init(problem.H, problem.g, problem.A, problem.b, problem.C, problem.lower, problem.upper)
         self._qp = qp
         self._shape = (n, n_eq, n_in)
 
     def solve(self, problem: QpProblem):
         """Solve ``problem`` the original way."""
-        import time  # noqa: PLC0415
-
-        from qp_controller.solve import QpSolution, translate_status  # noqa: PLC0415
 
         start = time.perf_counter()
         shape = (problem.H.shape[0], problem.A.shape[0], problem.C.shape[0])
         if self._qp is None or self._shape != shape:
             self._configure(problem)
         else:
-            self._qp.update(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
+            self._qp.update(problem.H, problem.g, problem.A, problem.b, problem.C, problem.lower, problem.upper)
         self._qp.solve()
         status = translate_status(self._qp.results.info.status)
         if status != "solved":

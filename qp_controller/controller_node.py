@@ -34,17 +34,47 @@ import threading
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import PointStamped, WrenchStamped
+from geometry_msgs.msg import Point, PointStamped, Vector3, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
+from ltl_locomotion.config_paths import resolve_environment
+from ltl_locomotion.exceptions import LtlLocomotionError
+from ltl_locomotion.node_main import run_take_loop_node
+from ltl_locomotion.parameters_node import declare
 from ltl_locomotion.take_loop_node import TakeLoop
-from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan, SimDiagnostics, StepBoundary
-from ltl_locomotion_msgs.msg import StepReport
+from ltl_locomotion_msgs.msg import (
+    ComTrajectory,
+    ControllerDiagnostics,
+    FootstepPlan,
+    SimDiagnostics,
+    StepBoundary,
+    StepReport,
+)
+from ltl_planner.environment.environment import Environment
+from ltl_planner.exceptions import LtlPlannerError
+from qp_controller.exceptions import PlanError, QpControllerError
+from qp_controller.gait.conversion import (
+    FOOT_RADIUS_M,
+    GAITS,
+    LEFT,
+    RIGHT,
+    ROBOT_PACED,
+    STANDING_COM_TOLERANCE_M,
+    PlanConversionError,
+    first_plan_from_messages,
+    initial_stance_position,
+    replacement_plan_from_messages,
+    standing_com_in_world,
+)
+from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotFootholds
+from qp_controller.robot_model import load_robot_model
 from qp_controller.step_report_node import STEP_REPORT_QOS, STEP_REPORT_TOPIC, NodeStepEvidence, step_report_message
+from qp_controller.walking_controller import ControllerConfig, WalkingController
+from sim_bridge.observation import BaseState, FootContact, Observation
 
 LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -83,10 +113,10 @@ def observation_from_messages(joint_state: JointState, odometry: Odometry, conta
 
     Foot positions are not transported (NaN); the controller reads only the contact flags.
     """
-    from sim_bridge.observation import BaseState, FootContact, Observation
 
     pose = odometry.pose.pose
-    world_R_base = _rotation_from_quaternion(pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w)
+    world_R_base = _rotation_from_quaternion(pose.orientation.x, pose.orientation.y, pose.orientation.z,
+                                             pose.orientation.w)
     world_T_base = np.eye(4)
     world_T_base[:3, :3] = world_R_base
     world_T_base[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
@@ -120,8 +150,6 @@ class ControllerNode(Node):
     def __init__(self, controller_factory):
         """``controller_factory(gait) -> WalkingController`` (``gait`` one of gait.conversion.GAITS)."""
         super().__init__("controller_node")
-        from ltl_locomotion.parameters_node import declare
-        from qp_controller.gait.conversion import GAITS
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
         declare(self, "diagnostics_stride", 1, "every n-th tick, n >= 1", rule=lambda value: value >= 1,
@@ -135,17 +163,15 @@ class ControllerNode(Node):
                              rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
         self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
         self._controller = controller_factory(self._gait)
-        from ltl_locomotion.config_paths import resolve_environment
-        from ltl_planner.environment.environment import Environment
 
         # Terrain heights let the controller keep feedback-moved footholds on the planned level.
         self._environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
-        from qp_controller.gait.robot_paced import RobotFootholds
 
         # The robot's foothold model, as the planner checks it: robot-paced plans walk its contacts.
         self._footholds = RobotFootholds(self._environment)
         self._effort_publisher = self.create_publisher(JointState, "/controller/effort", LOCKSTEP_QOS)
-        self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics", LOCKSTEP_QOS)
+        self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics",
+                                                            LOCKSTEP_QOS)
         self._boundary_publisher = self.create_publisher(StepBoundary, "/controller/step_boundary", LATCHED_QOS)
         # One StepReport per touchdown: foothold, edge distances, swing clearance, DCM error.
         self._step_report_publisher = self.create_publisher(StepReport, STEP_REPORT_TOPIC, STEP_REPORT_QOS)
@@ -208,13 +234,6 @@ class ControllerNode(Node):
     def _take_plan(self, observation) -> None:
         """The plan received since the last tick: the first plan, a replacement from a published step
         boundary, or a new walk once the last one is done (module docstring)."""
-        from qp_controller.gait.conversion import (
-            PlanConversionError,
-            first_plan_from_messages,
-            initial_stance_position,
-            replacement_plan_from_messages,
-        )
-        from qp_controller.exceptions import PlanError
 
         footsteps, com = self._pending_messages
         self._pending_messages = None
@@ -235,10 +254,10 @@ class ControllerNode(Node):
             done = self._controller.touchdown_count
             if boundary.touchdown_index <= done:
                 log.error(
-                    f"not walking the plan for {footsteps.task!r}: it starts at step boundary {boundary.touchdown_index} "
-                    f"(expected at t = {boundary.time_s:.3f} s) but touchdown {done} is past, at t = "
-                    f"{observation.time_s:.3f} s; planning took longer than replan_lead_s = {self._replan_lead_s} s "
-                    "of simulation time: raise replan_lead_s"
+                    f"not walking the plan for {footsteps.task!r}: it starts at step boundary "
+                    f"{boundary.touchdown_index} (expected at t = {boundary.time_s:.3f} s) but touchdown {done} is "
+                    f"past, at t = {observation.time_s:.3f} s; planning took longer than "
+                    f"replan_lead_s = {self._replan_lead_s} s of simulation time: raise replan_lead_s"
                 )
                 return
             try:
@@ -282,7 +301,6 @@ class ControllerNode(Node):
 
     def _stands_on(self, plan, observation) -> bool:
         """True when the measured CoM is where sim_node's reset for ``plan`` puts it; else say why."""
-        from qp_controller.gait.conversion import STANDING_COM_TOLERANCE_M, standing_com_in_world
 
         expected = standing_com_in_world(plan)
         offset_m = float(np.linalg.norm(observation.com_position_in_world - expected))
@@ -313,7 +331,8 @@ class ControllerNode(Node):
         last = self._published_boundary
         if (last is not None and last.touchdown_index == boundary.touchdown_index
                 and np.linalg.norm(last.position_in_world - boundary.position_in_world) < BOUNDARY_REPUBLISH_M
-                and np.linalg.norm(last.other_position_in_world - boundary.other_position_in_world) < BOUNDARY_REPUBLISH_M):
+                and np.linalg.norm(last.other_position_in_world - boundary.other_position_in_world)
+                < BOUNDARY_REPUBLISH_M):
             return
         self._published_boundary = boundary
         self._boundaries.setdefault(boundary.touchdown_index, []).append(boundary)
@@ -397,22 +416,17 @@ class ControllerNode(Node):
 
 
 def _vector3(values):
-    from geometry_msgs.msg import Vector3
-
     x, y, z = (float(v) for v in values)
     return Vector3(x=x, y=y, z=z)
 
 
 def _point(values):
-    from geometry_msgs.msg import Point
-
     x, y, z = (float(v) for v in values)
     return Point(x=x, y=y, z=z)
 
 
 def _boundary_message(boundary, task: str, header) -> StepBoundary:
     """StepBoundary message of a qp_controller StepBoundary (sphere centres -> ground contact points)."""
-    from qp_controller.gait.conversion import FOOT_RADIUS_M, LEFT, RIGHT
 
     down = np.array([0.0, 0.0, FOOT_RADIUS_M])
     return StepBoundary(
@@ -451,10 +465,6 @@ def _diagnostics_message(diagnostics, header) -> ControllerDiagnostics:
 def build_walking_controller(gait: str = "as_planned"):
     """The WalkingController of qp_controller on the project's URDF, configured for ``gait``
     (robot_paced: qp_controller.gait.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG, as ltl_walk env1)."""
-    from qp_controller.gait.conversion import ROBOT_PACED
-    from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG
-    from qp_controller.robot_model import load_robot_model
-    from qp_controller.walking_controller import ControllerConfig, WalkingController
 
     config = ROBOT_PACED_CONTROLLER_CONFIG if gait == ROBOT_PACED else ControllerConfig()
     return WalkingController(load_robot_model(), config)
@@ -462,10 +472,6 @@ def build_walking_controller(gait: str = "as_planned"):
 
 def main(args=None) -> int:
     """Run the controller node until SIGINT/SIGTERM."""
-    from ltl_locomotion.exceptions import LtlLocomotionError
-    from ltl_locomotion.node_main import run_take_loop_node
-    from ltl_planner.exceptions import LtlPlannerError
-    from qp_controller.exceptions import QpControllerError
 
     return run_take_loop_node(
         "controller_node",

@@ -69,19 +69,20 @@ def corrupt(problem: QpProblem, kind: str) -> QpProblem:
     """``problem`` made to fail in the way ``kind`` names (module docstring); a new problem."""
     if kind == "nan":
         return replace(problem, H=np.full_like(problem.H, np.nan), g=np.full_like(problem.g, np.nan),
-                       A=problem.A.copy(), b=problem.b.copy(), C=problem.C.copy(), l=problem.l.copy(), u=problem.u.copy())
+                       A=problem.A.copy(), b=problem.b.copy(), C=problem.C.copy(), lower=problem.lower.copy(),
+                       upper=problem.upper.copy())
     if kind == "infeasible":
         # Contradictory bounds: the second inequality row becomes a copy of the first whose lower
         # bound lies above the first row's upper bound, so no x satisfies both.
-        C, lower, upper = problem.C.copy(), problem.l.copy(), problem.u.copy()
+        C, lower, upper = problem.C.copy(), problem.lower.copy(), problem.upper.copy()
         C[1] = C[0]
         lower[1] = min(float(upper[0]), 1e3) + 1.0
         upper[1] = 1e20
         return replace(problem, H=problem.H.copy(), g=problem.g.copy(), A=problem.A.copy(), b=problem.b.copy(),
-                       C=C, l=lower, u=upper)
+                       C=C, lower=lower, upper=upper)
     if kind == "crossed_bounds":
         return replace(problem, H=problem.H.copy(), g=problem.g.copy(), A=problem.A.copy(), b=problem.b.copy(),
-                       C=problem.C.copy(), l=problem.u + 1.0, u=problem.u.copy())
+                       C=problem.C.copy(), lower=problem.upper + 1.0, upper=problem.upper.copy())
     if kind == "infeasible_combination":
         return _contradicting_sum(problem)
     raise FaultInjectionError("kind", kind, f"kind in {FAULT_KINDS}")
@@ -93,18 +94,18 @@ def _contradicting_sum(problem: QpProblem) -> QpProblem:
     # C_i x <= u_i and C_j x <= u_j exclude. The first (i, j) whose result the adapter's pre-check
     # cannot prove infeasible is used (on the robot's QP, the sum of a friction-pyramid pair is
     # parallel to the normal-force row, which the pre-check would catch).
-    bounded = [row for row in range(problem.C.shape[0]) if problem.u[row] < 1e19 and np.any(problem.C[row] != 0.0)]
+    bounded = [row for row in range(problem.C.shape[0]) if problem.upper[row] < 1e19 and np.any(problem.C[row] != 0.0)]
     for position, i in enumerate(bounded):
         for j in bounded[position + 1:]:
             if np.linalg.matrix_rank(np.vstack([problem.C[i], problem.C[j]])) < 2:
                 continue
             k = next(row for row in range(problem.C.shape[0]) if row not in (i, j))
-            C, lower, upper = problem.C.copy(), problem.l.copy(), problem.u.copy()
+            C, lower, upper = problem.C.copy(), problem.lower.copy(), problem.upper.copy()
             C[k] = -(C[i] + C[j])
             lower[k] = -1e20
             upper[k] = -(float(upper[i]) + float(upper[j])) - 1.0
             corrupted = replace(problem, H=problem.H.copy(), g=problem.g.copy(), A=problem.A.copy(),
-                                b=problem.b.copy(), C=C, l=lower, u=upper)
+                                b=problem.b.copy(), C=C, lower=lower, upper=upper)
             if check_problem(corrupted, 0.0) is None:
                 return corrupted
     raise FaultInjectionError("kind", "infeasible_combination",

@@ -184,7 +184,8 @@ def level_admissible(
     is at ``level_m`` within ``tolerance_m`` (used where no robot foothold model is given)."""
 
     def admissible(xy: np.ndarray) -> bool:
-        for dx, dy in ((0.0, 0.0), (edge_margin_m, 0.0), (-edge_margin_m, 0.0), (0.0, edge_margin_m), (0.0, -edge_margin_m)):
+        for dx, dy in ((0.0, 0.0), (edge_margin_m, 0.0), (-edge_margin_m, 0.0), (0.0, edge_margin_m),
+                       (0.0, -edge_margin_m)):
             if abs(terrain_height_m(float(xy[0] + dx), float(xy[1] + dy)) - level_m) > tolerance_m:
                 return False
         return True

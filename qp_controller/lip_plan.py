@@ -55,14 +55,16 @@ def lip_walking_plan(
         z = terrain_height_m(float(xy[0]), float(xy[1])) + 0.01
         footsteps.append(Footstep(swing_foot, np.array([xy[0], xy[1], z]), heading, time_s))
     return WalkingPlan(
-        tuple(footsteps), _com_samples(footsteps, com_height_m), com_height_m=com_height_m, terrain_height_m=terrain_height_m
+        tuple(footsteps), _com_samples(footsteps, com_height_m), com_height_m=com_height_m,
+        terrain_height_m=terrain_height_m
     )
 
 
 def _com_samples(footsteps: list[Footstep], com_height_m: float, dt_s: float = 1e-3) -> np.ndarray:
     w = omega(com_height_m)
     xy = np.array([f.position_in_world[:2] for f in footsteps])
-    durations = np.array([footsteps[k + 1].touchdown_time_s - footsteps[k].touchdown_time_s for k in range(len(footsteps) - 1)] + [1.0])
+    durations = np.array([footsteps[k + 1].touchdown_time_s - footsteps[k].touchdown_time_s
+                          for k in range(len(footsteps) - 1)] + [1.0])
     durations[0] = durations[1]
     dcm_start = nominal_step_dcms(xy, durations, com_height_m)
     t_ds = footsteps[1].touchdown_time_s

@@ -29,8 +29,10 @@ def lip_plan_from_stance(
     heading is the start heading) and whose steps follow lip_walking_plan's layout from there.
     Touchdown times are those of lip_walking_plan (footsteps[1] at 0.5 s)."""
     if other.foot == stance.foot:
-        raise PlanError(f"other.foot = stance.foot = '{stance.foot}'; the two starting footsteps must be different feet")
-    base = lip_walking_plan(step_lengths_m, heading_changes_rad, step_duration_s=step_duration_s, com_height_m=com_height_m)
+        raise PlanError(f"other.foot = stance.foot = '{stance.foot}'; "
+                        "the two starting footsteps must be different feet")
+    base = lip_walking_plan(step_lengths_m, heading_changes_rad, step_duration_s=step_duration_s,
+                            com_height_m=com_height_m)
     mirror = 1.0 if stance.foot == FEET[0] else -1.0  # lip_walking_plan stands on the left foot first
     swap = {FEET[0]: FEET[1], FEET[1]: FEET[0]}
     c, s = np.cos(stance.heading_rad), np.sin(stance.heading_rad)

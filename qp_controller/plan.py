@@ -63,7 +63,8 @@ class WalkingPlan:
             if step.foot not in FEET:
                 raise PlanError(f"footsteps[{index}].foot = '{step.foot}' must be one of {FEET}")
             if index >= 1 and step.foot == self.footsteps[index - 1].foot:
-                raise PlanError(f"footsteps[{index}].foot = '{step.foot}' repeats footsteps[{index - 1}]; feet alternate")
+                raise PlanError(f"footsteps[{index}].foot = '{step.foot}' repeats "
+                                f"footsteps[{index - 1}]; feet alternate")
             if index >= 2 and step.touchdown_time_s <= self.footsteps[index - 1].touchdown_time_s:
                 raise PlanError(
                     f"footsteps[{index}].touchdown_time_s = {step.touchdown_time_s} <= "

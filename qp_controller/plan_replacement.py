@@ -15,7 +15,6 @@ first touchdown at least ``lead_s`` from now: the start a planner needs for a pl
 over there (docs/preemption.md).
 
 This module holds the plain records of both; the logic lives in WalkingController.
-``ReplanningWalkingController`` is kept as a name for WalkingController (it used to be a subclass).
 """
 
 from dataclasses import dataclass
@@ -69,11 +68,3 @@ class StepBoundary:
     com_height_m: float
     com_speed_mps: float
 
-
-def __getattr__(name: str):
-    # Lazy: walking_controller imports this module for the records above.
-    if name == "ReplanningWalkingController":
-        from qp_controller.walking_controller import WalkingController
-
-        return WalkingController
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

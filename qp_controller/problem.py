@@ -42,7 +42,7 @@ class VariableLayout:
 
 @dataclass(frozen=True)
 class QpProblem:
-    """A dense convex QP (ProxSuite's form). Arrays are read-only once built."""
+    """A dense convex QP (ProxSuite's form; ``lower``/``upper`` are its l and u). Arrays are read-only once built."""
 
     layout: VariableLayout
     H: np.ndarray
@@ -50,11 +50,11 @@ class QpProblem:
     A: np.ndarray
     b: np.ndarray
     C: np.ndarray
-    l: np.ndarray
-    u: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
 
     def __post_init__(self) -> None:
-        for array in (self.H, self.g, self.A, self.b, self.C, self.l, self.u):
+        for array in (self.H, self.g, self.A, self.b, self.C, self.lower, self.upper):
             array.setflags(write=False)
 
 
@@ -79,9 +79,9 @@ class EqualityRows:
 
 @dataclass(frozen=True)
 class InequalityRows:
-    """l <= C x <= u rows."""
+    """lower <= C x <= upper rows (ProxSuite's l and u)."""
 
     name: str
     C: np.ndarray
-    l: np.ndarray
-    u: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray

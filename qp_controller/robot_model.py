@@ -1,4 +1,5 @@
-"""The Pinocchio model of config/robot/biped.urdf with a free-flyer base, and its name maps."""
+"""The Pinocchio model of config/robot/biped.urdf with a free-flyer base, its name maps, and the
+standing posture a walk starts from."""
 
 from dataclasses import dataclass
 from pathlib import Path
@@ -7,6 +8,8 @@ import numpy as np
 import pinocchio as pin
 
 from qp_controller.exceptions import QpControllerError
+from qp_controller.plan import FEET, WalkingPlan
+from sim_bridge.backend import InitialState
 
 DEFAULT_URDF_PATH = Path(__file__).resolve().parent.parent / "config" / "robot" / "biped.urdf"
 FOOT_FRAMES = ("left_foot", "right_foot")
@@ -65,3 +68,33 @@ def load_robot_model(urdf_path: Path = DEFAULT_URDF_PATH) -> RobotModel:
         foot_frame_ids=foot_ids,
         total_mass_kg=float(sum(inertia.mass for inertia in model.inertias)),
     )
+
+
+def standing_posture(robot: RobotModel, plan: WalkingPlan) -> InitialState:
+    """Joint angles and base pose with both feet on their initial footsteps and the CoM at the
+    plan's first CoM sample (a point-footed robot cannot stand: the plan's small lean ahead of
+    the feet starts the walk)."""
+    left = next(f for f in plan.footsteps[:2] if f.foot == FEET[0]).position_in_world
+    right = next(f for f in plan.footsteps[:2] if f.foot == FEET[1]).position_in_world
+    data = robot.model.createData()
+    base = np.array([0.5 * (left[0] + right[0]), 0.5 * (left[1] + right[1]), 0.0])
+    base[2] = max(left[2], right[2]) + plan.com_height_m + 0.22
+    joints: dict[str, float] = {}
+    for _ in range(30):
+        joints = {}
+        for side, foot in (("left", left), ("right", right)):
+            hip = base + np.array([0.0, 0.1 if side == "left" else -0.1, 0.0])
+            dx, dy, dz = foot - hip
+            roll = float(np.arctan2(dy, -dz))
+            sagittal_z = -np.hypot(dy, dz)
+            distance = min(np.hypot(dx, sagittal_z), 0.999)
+            knee = float(np.arccos(2.0 * distance**2 - 1.0))
+            alpha = float(np.arctan2(-dx, -sagittal_z))
+            joints.update({f"{side}_hip_yaw": 0.0, f"{side}_hip_roll": roll,
+                           f"{side}_hip_pitch": alpha - knee / 2.0, f"{side}_knee": knee})
+        q = np.concatenate([base, [0, 0, 0, 1], [joints[n] for n in robot.joint_names]])
+        com = pin.centerOfMass(robot.model, data, q)
+        target_com = plan.com_samples_in_world[0, 1:3]
+        base[:2] += target_com - com[:2]
+        base[2] += max(left[2], right[2]) - 0.01 + plan.com_height_m - com[2]
+    return InitialState(base_position_in_world=base, base_yaw_rad=0.0, joint_positions_rad=joints)

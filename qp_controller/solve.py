@@ -182,7 +182,7 @@ def check_problem(problem: QpProblem, tolerance: float, families: RowFamilies | 
     computed here when None or for another C. Per tick, with C unchanged, this is a few sums
     and one vector comparison; the slow paths below run only on a problem already found bad.
     """
-    H, g, A, b, C, lower, upper = problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u
+    H, g, A, b, C, lower, upper = problem.H, problem.g, problem.A, problem.b, problem.C, problem.lower, problem.upper
     if not lower.shape == upper.shape == (C.shape[0],):
         return None  # wrong sizes: ProxSuite's own message ("solver_error") says which
     if families is None or families.matrix is not C:
@@ -215,8 +215,8 @@ def check_problem(problem: QpProblem, tolerance: float, families: RowFamilies | 
 def _non_finite_entry(problem: QpProblem) -> str | None:
     counts = []
     first = None
-    for name in ("H", "g", "A", "b", "C", "l", "u"):
-        array = getattr(problem, name)
+    for name, attribute in (("H", "H"), ("g", "g"), ("A", "A"), ("b", "b"), ("C", "C"), ("l", "lower"), ("u", "upper")):
+        array = getattr(problem, attribute)
         bad = np.isnan(array) if name in ("l", "u") else ~np.isfinite(array)
         if bad.any():
             counts.append(f"{int(bad.sum())} in {name}")
@@ -252,7 +252,8 @@ def _bad_bounds(lower: np.ndarray, upper: np.ndarray, two_tol: float) -> Problem
     )
 
 
-def _parallel_rows(families: RowFamilies, lower: np.ndarray, upper: np.ndarray, tolerance: float) -> ProblemCheck | None:
+def _parallel_rows(families: RowFamilies, lower: np.ndarray, upper: np.ndarray,
+                   tolerance: float) -> ProblemCheck | None:
     # Bounds of scale[i] * C[i] x, widened by the tolerance in the same units (a negative scale flips them).
     scale = families.scale[families.order]
     low, high = lower[families.order], upper[families.order]
@@ -273,8 +274,8 @@ def _parallel_rows(families: RowFamilies, lower: np.ndarray, upper: np.ndarray, 
     ratio = families.scale[i] / families.scale[j]
     return ProblemCheck(
         "infeasible_bounds",
-        f"inequality rows {i} and {j} of C are parallel (row {j} = {ratio:.6g} x row {i}) and their bounds do not meet: "
-        f"row {i} needs {float(lower[i]):g} <= C[{i}] x <= {float(upper[i]):g}, "
+        f"inequality rows {i} and {j} of C are parallel (row {j} = {ratio:.6g} x row {i}) and their bounds do "
+        f"not meet: row {i} needs {float(lower[i]):g} <= C[{i}] x <= {float(upper[i]):g}, "
         f"row {j} needs {float(lower[j]):g} <= C[{j}] x <= {float(upper[j]):g} "
         f"(tolerance {tolerance:g}); {bad.size} such family(ies); fix the bounds of one of the rows or drop it",
     )
@@ -312,7 +313,7 @@ class ProxQpSolver:
         qp.settings.verbose = False
         # Set before init: ProxSuite 0.8.0 segfaulted when initial_guess was changed after init.
         qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        qp.init(problem.H, problem.g, problem.A, problem.b, problem.C, problem.l, problem.u)
+        qp.init(problem.H, problem.g, problem.A, problem.b, problem.C, problem.lower, problem.upper)
         self._qp = qp
         self._shape = (n, n_eq, n_in)
         self._last_C = problem.C
@@ -354,7 +355,7 @@ class ProxQpSolver:
                 status = "not_finite"
             self.reset()
             return self._failed(status, n, iterations, start, retried, outer=outer)
-        if not self._settings.precheck and (math.isnan(problem.l.sum() + problem.u.sum())):
+        if not self._settings.precheck and (math.isnan(problem.lower.sum() + problem.upper.sum())):
             self.reset()
             return self._failed("not_finite", n, iterations, start, retried, outer=outer)
         elapsed = time.perf_counter() - start
@@ -374,7 +375,7 @@ class ProxQpSolver:
         warm = self._qp is not None and self._shape == shape
         if warm:
             C = None if problem.C is self._last_C else problem.C
-            self._qp.update(problem.H, problem.g, problem.A, problem.b, C, problem.l, problem.u)
+            self._qp.update(problem.H, problem.g, problem.A, problem.b, C, problem.lower, problem.upper)
             self._last_C = problem.C
         else:
             self._configure(problem)
@@ -414,8 +415,8 @@ def _is_finite(problem: QpProblem) -> bool:
         and np.isfinite(problem.A).all()
         and np.isfinite(problem.b).all()
         and np.isfinite(problem.C).all()
-        and not np.isnan(problem.l).any()
-        and not np.isnan(problem.u).any()
+        and not np.isnan(problem.lower).any()
+        and not np.isnan(problem.upper).any()
     )
 
 

@@ -64,7 +64,8 @@ def swing_sample(
     return SwingSample(position, velocity, acceleration)
 
 
-def _hermite_descent(s: float, z_top: float, z_end: float, speed_end: float, span_s: float) -> tuple[float, float, float]:
+def _hermite_descent(s: float, z_top: float, z_end: float, speed_end: float,
+                     span_s: float) -> tuple[float, float, float]:
     """Cubic from z_top (zero velocity) to z_end arriving with downward ``speed_end`` [m, m/s, m/s^2]."""
     h00, h01, h11 = 2 * s**3 - 3 * s**2 + 1, -2 * s**3 + 3 * s**2, s**3 - s**2
     d00, d01, d11 = 6 * s**2 - 6 * s, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
@@ -110,7 +111,8 @@ def swing_sample_timed(
         rise_rate = 1.0 / (apex_phase * duration_s)
         sz, dsz, ddsz = _bang_bang(max(phase, 0.0) / apex_phase)
         z0 = start_in_world[2]
-        position[2], velocity[2], acceleration[2] = z0 + sz * (apex - z0), dsz * rise_rate * (apex - z0), ddsz * rise_rate**2 * (apex - z0)
+        position[2], velocity[2], acceleration[2] = (z0 + sz * (apex - z0), dsz * rise_rate * (apex - z0),
+                                                     ddsz * rise_rate**2 * (apex - z0))
     elif phase <= 1.0:
         span = (1.0 - apex_phase) * duration_s
         position[2], velocity[2], acceleration[2] = _hermite_descent(
@@ -170,7 +172,8 @@ class SwingShape:
     descent_start_phase: float
 
 
-def padded_terrain_height_m(terrain_height_m: Callable[[float, float], float], x: float, y: float, pad_m: float) -> float:
+def padded_terrain_height_m(terrain_height_m: Callable[[float, float], float], x: float, y: float,
+                            pad_m: float) -> float:
     """Highest terrain [m] at (x, y) and on a ring of eight points ``pad_m`` around it."""
     best = terrain_height_m(x, y)
     if pad_m <= 0.0:
@@ -292,7 +295,8 @@ def swing_sample_shaped(
         rise_rate = 1.0 / (shape.rise_end_phase * duration_s)
         sz, dsz, ddsz = _bang_bang(max(phase, 0.0) / shape.rise_end_phase)
         z0 = start_in_world[2]
-        position[2], velocity[2], acceleration[2] = z0 + sz * (apex - z0), dsz * rise_rate * (apex - z0), ddsz * rise_rate**2 * (apex - z0)
+        position[2], velocity[2], acceleration[2] = (z0 + sz * (apex - z0), dsz * rise_rate * (apex - z0),
+                                                     ddsz * rise_rate**2 * (apex - z0))
     elif phase < shape.descent_start_phase:
         position[2], velocity[2], acceleration[2] = apex, 0.0, 0.0
     elif phase <= 1.0:

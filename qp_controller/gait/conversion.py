@@ -97,11 +97,13 @@ def walking_plan_from_messages(
         return WalkingPlan(tuple(walking_steps), np.vstack([lead_in, rows]), com_height_m=com_height_m,
                            terrain_height_m=terrain_height_m)
     except PlanError as error:
-        raise PlanConversionError(f"the planner's footsteps are not a walk the controller can track: {error}") from error
+        raise PlanConversionError(
+            f"the planner's footsteps are not a walk the controller can track: {error}") from error
 
 
 def first_plan_from_messages(footstep_plan, com_trajectory, gait: str, terrain_height_m,
-                             settings: ConversionSettings = ConversionSettings(), footholds: RobotFootholds | None = None):
+                             settings: ConversionSettings = ConversionSettings(),
+                             footholds: RobotFootholds | None = None):
     """WalkingPlan of a plan received while standing, for ``gait`` (module docstring).
 
     ``terrain_height_m(x, y)`` [m]: the terrain the robot walks on (the robot-paced footholds stand
@@ -130,11 +132,12 @@ def _robot_paced_from_messages(footstep_plan, com_trajectory, gait: str, terrain
         return robot_paced_plan(points, foot_name(steps[0].foot), terrain_height_m, step_width_m=settings.step_width_m,
                                 replacing_from=other_foot)
     except PlanError as error:
-        raise PlanConversionError(f"the robot-paced footsteps are not a walk the controller can track: {error}") from error
+        raise PlanConversionError(
+            f"the robot-paced footsteps are not a walk the controller can track: {error}") from error
 
 
 def standing_com_in_world(plan) -> np.ndarray:
-    """CoM position [m] of the robot standing at the start of ``plan`` (ltl_locomotion.walk.standing_posture,
+    """CoM position [m] of the robot standing at the start of ``plan`` (qp_controller.robot_model.standing_posture,
     as sim_node resets it): above the first CoM sample, ``plan.com_height_m`` above the higher foot's ground."""
     ground_m = max(float(f.position_in_world[2]) for f in plan.footsteps[:2]) - FOOT_RADIUS_M
     x, y = (float(v) for v in plan.com_samples_in_world[0, 1:3])
@@ -184,7 +187,8 @@ def foot_name(foot: int) -> str:
         raise PlanConversionError(f"foot = {foot!r} is neither LEFT (0) nor RIGHT (1); fix the message") from None
 
 
-def start_contact_xy(foot_xy, heading_rad: float, foot: int, settings: ConversionSettings = ConversionSettings()) -> tuple:
+def start_contact_xy(foot_xy, heading_rad: float, foot: int,
+                     settings: ConversionSettings = ConversionSettings()) -> tuple:
     """The planner's contact point p_0 (x, y) [m] for ``foot`` standing at ``foot_xy`` [m] with
     heading ``heading_rad``: half the step width towards the body's centre line (the inverse of
     the placement in walking_plan_from_messages)."""
@@ -234,14 +238,16 @@ def replacement_plan_from_messages(
     other = np.array(other_foot_position_in_world, dtype=float).reshape(3)
     walking_steps = [
         Footstep(_FOOT_NAMES[1 - int(first.foot)], other, float(first.heading_rad), 0.0),
-        Footstep(_FOOT_NAMES[int(first.foot)], _foot_position(first, int(first.foot), settings), float(first.heading_rad), 0.0),
+        Footstep(_FOOT_NAMES[int(first.foot)], _foot_position(first, int(first.foot), settings),
+                 float(first.heading_rad), 0.0),
     ]
     walking_steps += _later_footsteps(steps, settings, offset_s)
     rows, com_height_m = _com_rows(com_trajectory, steps, offset_s)
     try:
         return WalkingPlan(tuple(walking_steps), rows, com_height_m=com_height_m, terrain_height_m=terrain_height_m)
     except PlanError as error:
-        raise PlanConversionError(f"the planner's footsteps are not a walk the controller can track: {error}") from error
+        raise PlanConversionError(
+            f"the planner's footsteps are not a walk the controller can track: {error}") from error
 
 
 def _check_pair(footstep_plan, com_trajectory) -> None:

@@ -6,7 +6,8 @@ from qp_controller.model_terms import ModelTerms
 from qp_controller.problem import CostTerm, VariableLayout
 
 
-def com_task(layout: VariableLayout, terms: ModelTerms, com_acceleration_in_world: np.ndarray, weight: float) -> CostTerm:
+def com_task(layout: VariableLayout, terms: ModelTerms, com_acceleration_in_world: np.ndarray,
+             weight: float) -> CostTerm:
     """Cost on the CoM acceleration error in world [m/s^2]."""
     jacobian = np.zeros((3, layout.size))
     jacobian[:, layout.accelerations] = terms.com_jacobian

@@ -57,7 +57,9 @@ def test_qp_fault_window_gives_safe_command_then_recovers(kind, statuses):
 
 
 def test_fault_window_rejects_unknown_kind_with_the_rule():
-    with pytest.raises(FaultInjectionError, match=r"FaultWindow.kind = 'zero' violates kind in \('nan', 'infeasible', 'crossed_bounds', 'infeasible_combination'\); fix the fault window"):
+    with pytest.raises(FaultInjectionError,
+                       match=r"FaultWindow.kind = 'zero' violates kind in \('nan', 'infeasible', 'crossed_bounds', "
+                             r"'infeasible_combination'\); fix the fault window"):
         FaultWindow("zero", 0, 1)
 
 
@@ -95,5 +97,5 @@ def test_infeasible_combination_is_invisible_to_the_precheck_and_contradictory()
     assert check_problem(bad, 1e-6) is None
     # Row 2 := -(row 0 + row 1) with u_2 = -(u_0 + u_1) - 1: it demands x0 + x1 >= 2 while x0, x1 <= 0.5.
     np.testing.assert_array_equal(bad.C[2], [-1.0, -1.0, 0.0])
-    assert bad.u[2] == -2.0 and bad.l[2] == -1e20
+    assert bad.upper[2] == -2.0 and bad.lower[2] == -1e20
     np.testing.assert_array_equal(bad.C[[0, 1, 3]], problem.C[[0, 1, 3]])

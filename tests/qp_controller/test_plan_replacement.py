@@ -8,10 +8,12 @@ import pytest
 from ltl_locomotion.disturbed_walk import run_disturbed
 from ltl_locomotion.walk import flat_scenario
 from qp_controller.exceptions import PlanError
+from qp_controller.fault_injection import FaultInjectingSolver, FaultWindow
 from qp_controller.lip_plan_from_stance import lip_plan_from_stance
 from qp_controller.plan import FEET, Footstep
 from qp_controller.robot_model import load_robot_model
-from qp_controller.walking_controller import WalkingController
+from qp_controller.solve import ProxQpSolver
+from qp_controller.walking_controller import ControllerConfig, WalkingController
 
 
 def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown():
@@ -40,7 +42,8 @@ def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown():
     assert abs(boundary.time_s - switch.time_s) < 0.1, (boundary.time_s, switch.time_s)
     landed_at_switch = controller.touchdown_positions_in_world[switch.first_new_touchdown_index - 1]
     assert np.linalg.norm(boundary.position_in_world[:2] - landed_at_switch[:2]) < 0.05
-    assert switch.stance_offset_m == pytest.approx(np.linalg.norm(landed_at_switch - new.footsteps[1].position_in_world))
+    stance_offset_m = np.linalg.norm(landed_at_switch - new.footsteps[1].position_in_world)
+    assert switch.stance_offset_m == pytest.approx(stance_offset_m)
     assert controller.steps_completed == new.step_count
     landed = controller.touchdown_positions_in_world[switch.first_new_touchdown_index:]
     planned_new = [f.position_in_world for f in new.footsteps[2:]]
@@ -94,7 +97,8 @@ def test_step_boundaries_ahead_follow_the_plan_from_the_stop_state():
     np.testing.assert_allclose(first.position_in_world, plan.footsteps[2].position_in_world)
     np.testing.assert_allclose(first.other_position_in_world, plan.footsteps[1].position_in_world)
     # A lead past the first touchdown gives the next one, standing beside the first one's foothold.
-    lead_s = plan.footsteps[2].touchdown_time_s + 0.5 * (plan.footsteps[3].touchdown_time_s - plan.footsteps[2].touchdown_time_s)
+    first_s, second_s = plan.footsteps[2].touchdown_time_s, plan.footsteps[3].touchdown_time_s
+    lead_s = first_s + 0.5 * (second_s - first_s)
     second = controller.step_boundary_ahead(start_s, lead_s)
     assert second.touchdown_index == 2 and second.foot == plan.footsteps[3].foot
     np.testing.assert_allclose(second.other_position_in_world, plan.footsteps[2].position_in_world)
@@ -120,12 +124,11 @@ def test_replace_plan_before_reset_is_refused():
 
 
 def test_replace_plan_needs_single_support_after_each_touchdown():
-    from qp_controller.walking_controller import ControllerConfig
-
     controller = WalkingController(load_robot_model(), ControllerConfig(step_double_support_s=0.05))
     plan = flat_scenario().plan
     controller.reset(plan, _Standing())
-    with pytest.raises(PlanError, match="replace_plan\\(\\) with step_double_support_s = 0.05 s: a plan switch happens at a "
+    with pytest.raises(PlanError,
+                       match="replace_plan\\(\\) with step_double_support_s = 0.05 s: a plan switch happens at a "
                                         "touchdown into single support; use step_double_support_s = 0"):
         controller.replace_plan(plan)
 
@@ -147,10 +150,6 @@ def test_replace_plan_at_a_touchdown_checks_the_touchdown():
 
 
 def test_a_solver_passed_to_the_controller_is_the_one_it_solves_with():
-    from qp_controller.fault_injection import FaultInjectingSolver, FaultWindow
-    from qp_controller.solve import ProxQpSolver
-    from qp_controller.walking_controller import ControllerConfig
-
     config = ControllerConfig()
     solver = FaultInjectingSolver(ProxQpSolver(config.solver), FaultWindow("nan", first_call=5, call_count=3))
     controller = WalkingController(load_robot_model(), config, solver=solver)

@@ -1,13 +1,13 @@
 import numpy as np
 import pytest
 
-from ltl_locomotion.walk import flat_scenario, standing_posture
+from ltl_locomotion.walk import flat_scenario
 from qp_controller.build import build_qp
 from qp_controller.exceptions import PlanError
 from qp_controller.model_terms import compute_model_terms, state_from_observation
 from qp_controller.plan import Footstep, WalkingPlan
 from qp_controller.references import TaskReferences
-from qp_controller.robot_model import load_robot_model
+from qp_controller.robot_model import load_robot_model, standing_posture
 from qp_controller.solve import ProxQpSolver, solve_qp
 from sim_bridge.pybullet_backend import PyBulletBackend
 
@@ -47,8 +47,8 @@ def test_swing_foot_gets_no_contact_force(standing):
     robot, terms = standing
     problem = build_qp(robot, terms, _references(robot, right_stance=False))
     normal_rows = [4, 9]
-    assert problem.u[normal_rows[0]] > 0.0
-    assert problem.u[normal_rows[1]] == 0.0
+    assert problem.upper[normal_rows[0]] > 0.0
+    assert problem.upper[normal_rows[1]] == 0.0
 
 
 def test_standing_qp_solves_and_carries_the_weight(standing):

@@ -11,9 +11,10 @@ LAYOUT = VariableLayout(nv=0, na=0)  # unused by the solver; the small problems 
 OUTPUT = proxsuite.proxqp.QPSolverOutput
 
 
-def _problem(H, g, A, b, C, l, u) -> QpProblem:
+def _problem(H, g, A, b, C, lower, upper) -> QpProblem:
     as_array = lambda values: np.array(values, dtype=float)  # noqa: E731
-    return QpProblem(LAYOUT, as_array(H), as_array(g), as_array(A), as_array(b), as_array(C), as_array(l), as_array(u))
+    return QpProblem(LAYOUT, as_array(H), as_array(g), as_array(A), as_array(b), as_array(C), as_array(lower),
+                     as_array(upper))
 
 
 def _known() -> QpProblem:
@@ -63,9 +64,11 @@ def test_infeasible_problem_reports_status_and_zero_vector():
 
 
 def _nan_in(where: str) -> QpProblem:
-    arrays = dict(H=np.eye(2), g=np.zeros(2), A=np.ones((1, 2)), b=np.ones(1), C=np.eye(2)[:1], l=[-1.0], u=[1.0])
-    arrays[where] = np.array(arrays[where], dtype=float)
-    arrays[where].flat[0] = np.nan
+    arrays = dict(H=np.eye(2), g=np.zeros(2), A=np.ones((1, 2)), b=np.ones(1), C=np.eye(2)[:1], lower=[-1.0],
+                  upper=[1.0])
+    key = {"l": "lower", "u": "upper"}.get(where, where)
+    arrays[key] = np.array(arrays[key], dtype=float)
+    arrays[key].flat[0] = np.nan
     return _problem(**arrays)
 
 

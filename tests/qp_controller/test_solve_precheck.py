@@ -86,7 +86,8 @@ def test_all_zero_row_whose_bounds_exclude_zero_is_rejected(no_proxqp):
     solution = solve_qp(problem, ProxQpSolver())
     assert solution.status == "infeasible_bounds"
     assert solution.detail.startswith(
-        "inequality row 1 of C is all zero (C x = 0 for every x) but its bounds exclude 0: l = 0.5 <= 0 <= u = 1 is false"
+        "inequality row 1 of C is all zero (C x = 0 for every x) but its bounds exclude 0: "
+        "l = 0.5 <= 0 <= u = 1 is false"
     )
 
 

@@ -87,7 +87,8 @@ def test_a_report_joins_the_touchdown_and_the_swing_it_ended():
 
 
 def test_a_non_finite_sample_names_the_foot_and_the_fix():
-    with pytest.raises(StepEvidenceError, match=r"swing sample of right_foot at t = 1.000 s is \(nan, 0.0, 0.0\).*finite"):
+    with pytest.raises(StepEvidenceError,
+                       match=r"swing sample of right_foot at t = 1.000 s is \(nan, 0.0, 0.0\).*finite"):
         StepEvidence(FLAT).add_swing_sample(1.0, "right_foot", (float("nan"), 0.0, 0.0))
 
 

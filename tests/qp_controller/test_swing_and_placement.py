@@ -1,8 +1,18 @@
 import numpy as np
 import pytest
 
-from qp_controller.foot_placement import PlacementLimits, nominal_step_dcms, omega, place_next_foot
-from qp_controller.swing_trajectory import swing_sample
+from qp_controller.foot_placement import (
+    PlacementLimits,
+    angular_momentum_velocity,
+    bisect_step_length,
+    keep_on_level,
+    next_apex_velocity,
+    nominal_step_dcms,
+    offset_decay_gain,
+    omega,
+    place_next_foot,
+)
+from qp_controller.swing_trajectory import swing_sample, swing_sample_timed
 
 
 def test_swing_profile_has_zero_velocity_at_both_ends_and_reaches_apex():
@@ -35,8 +45,6 @@ def test_placement_never_crosses_the_stance_foot():
 
 
 def test_timed_swing_lands_at_the_target_height_at_the_scheduled_time_moving_down():
-    from qp_controller.swing_trajectory import swing_sample_timed
-
     start, target = np.array([0.0, -0.1, 0.01]), np.array([0.6, -0.1, 0.09])
     at_end = swing_sample_timed(start, target, 0.4, 0.4, 0.08, touchdown_speed_m_s=0.3)
     assert at_end.position_in_world == pytest.approx(target)
@@ -52,8 +60,6 @@ def test_timed_swing_lands_at_the_target_height_at_the_scheduled_time_moving_dow
 
 
 def test_offset_decay_gain_shrinks_the_dcm_error_by_the_asked_ratio_in_the_lip():
-    from qp_controller.foot_placement import offset_decay_gain
-
     w, duration, ratio = omega(0.7), 0.4, 0.6
     gain = offset_decay_gain(w, duration, ratio)
     error = 0.05
@@ -64,8 +70,6 @@ def test_offset_decay_gain_shrinks_the_dcm_error_by_the_asked_ratio_in_the_lip()
 
 
 def test_keep_on_level_bisects_back_from_a_stair_edge():
-    from qp_controller.foot_placement import keep_on_level
-
     def height(x, y):
         return 0.16 if 1.0 <= x < 1.4 else 0.08
 
@@ -78,15 +82,11 @@ def test_keep_on_level_bisects_back_from_a_stair_edge():
 
 
 def test_angular_momentum_velocity_adds_the_centroidal_spin_to_the_com_velocity():
-    from qp_controller.foot_placement import angular_momentum_velocity
-
     v = angular_momentum_velocity(np.array([0.3, -0.1, 0.0]), np.array([2.0, 1.0, 0.5]), 20.0, 0.7)
     assert v == pytest.approx([0.3 + 1.0 / 14.0, -0.1 - 2.0 / 14.0])
 
 
 def test_bisect_step_length_keeps_a_feasible_step_and_fixes_a_too_fast_apex():
-    from qp_controller.foot_placement import bisect_step_length, next_apex_velocity
-
     w = omega(0.65)
     # CoM 0.25 m ahead of the stance foot at 1.09 m/s at the switch: a 0.5 m step gives ~0.5 m/s.
     x, v = 0.25, 1.09

@@ -2,11 +2,20 @@
 
 import numpy as np
 import pytest
+import yaml
 
+from ltl_locomotion.config_paths import config_directory, resolve_environment
+from ltl_locomotion.walk import build_scenario
+from ltl_planner.environment import Environment
+from ltl_planner.environment.footholds import FootholdModel
+from ltl_planner.planner import plan
 from qp_controller.controller_config import FOOT_RADIUS_M, ControllerConfig
+from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotFootholds, model_paced_plan
 from qp_controller.gait.step_swing import StepSwing
 from qp_controller.gait.swing_check import check_swing_clearance
-from qp_controller.swing_trajectory import SwingTerrainSettings, swing_sample_timed
+from qp_controller.lip_plan import lip_walking_plan
+from qp_controller.plan import FEET
+from qp_controller.swing_trajectory import swing_sample_timed
 
 
 def stair_up(x, y):
@@ -82,8 +91,6 @@ def test_a_target_moved_mid_swing_never_lowers_the_apex_nor_moves_a_descent_unde
 
 
 def test_the_check_finds_the_swing_through_a_riser_and_passes_the_terrain_aware_one():
-    from qp_controller.lip_plan import lip_walking_plan
-
     plan = lip_walking_plan([0.2, 0.3, 0.3, 0.3, 0.15], [0.0] * 5, lambda x, y: stair_up(x + 0.4, y))
     blind = check_swing_clearance(plan, ControllerConfig(swing_terrain=None))
     aware = check_swing_clearance(plan, ControllerConfig())
@@ -94,8 +101,6 @@ def test_the_check_finds_the_swing_through_a_riser_and_passes_the_terrain_aware_
 
 @pytest.mark.parametrize("name", ["flat10", "stairs4", "turns30"])
 def test_every_swing_of_the_shipped_walks_clears_the_terrain(name):
-    from ltl_locomotion.walk import build_scenario
-
     scenario = build_scenario(name)
     config = scenario.config or ControllerConfig()
     clearances = check_swing_clearance(scenario.plan, config, scenario.terrain.height_at)
@@ -105,17 +110,9 @@ def test_every_swing_of_the_shipped_walks_clears_the_terrain(name):
     assert min(c.min_foot_clearance_m for c in clearances) >= -1e-9
 
 
-@pytest.mark.parametrize("environment_name, task", [("env1", "phi1"), ("env1", "phi2"), ("env2", "phi1"), ("env3", "phi1")])
+@pytest.mark.parametrize("environment_name, task",
+                         [("env1", "phi1"), ("env1", "phi2"), ("env2", "phi1"), ("env3", "phi1")])
 def test_every_swing_and_foothold_of_the_shipped_tasks_planned_for_the_robots_feet_clears(environment_name, task):
-    import yaml
-
-    from ltl_locomotion.config_paths import config_directory, resolve_environment
-    from ltl_planner.environment import Environment
-    from ltl_planner.environment.footholds import FootholdModel
-    from ltl_planner.planner import plan
-    from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotFootholds, model_paced_plan
-    from qp_controller.plan import FEET
-
     environment = Environment.from_yaml(resolve_environment(environment_name))
     formula = yaml.safe_load((config_directory() / "tasks.yaml").read_text())[task]
     result = plan(environment, formula, scenario="scn1", timeout_s=120.0, footholds=FootholdModel())

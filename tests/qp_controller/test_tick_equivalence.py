@@ -99,7 +99,7 @@ def test_build_qp_matches_reference_builder(robot, seed):
     fast = build_qp(robot, terms, references, weights)
     reference = build_qp_reference(robot, terms, references, weights)
     assert fast.layout == reference.layout
-    for name in ("H", "g", "A", "b", "C", "l", "u"):
+    for name in ("H", "g", "A", "b", "C", "lower", "upper"):
         _assert_close(getattr(fast, name), getattr(reference, name), name)
 
 
@@ -113,7 +113,7 @@ def test_build_qp_is_pure_and_read_only(robot):
     second = build_qp(robot, terms, _random_references(robot, np.random.default_rng(8), 0))
     again = build_qp(robot, terms, references)
     # A later build never changes an earlier problem (no shared mutable buffers).
-    for name in ("H", "g", "A", "b", "C", "l", "u"):
+    for name in ("H", "g", "A", "b", "C", "lower", "upper"):
         assert np.array_equal(getattr(first, name), getattr(again, name)), name
         assert not getattr(first, name).flags.writeable, name
     assert not np.array_equal(first.g, second.g)

@@ -3,8 +3,8 @@ read through the BulletClient wrapper with numpy 3-vectors (the code it replaced
 
 import numpy as np
 
-from ltl_locomotion.walk import build_scenario, standing_posture
-from qp_controller.robot_model import load_robot_model
+from ltl_locomotion.walk import build_scenario
+from qp_controller.robot_model import load_robot_model, standing_posture
 from sim_bridge.observation import BaseState, FootContact, Observation
 from sim_bridge.pybullet_backend import FOOT_LINK_NAMES, PyBulletBackend
 
@@ -38,7 +38,8 @@ def _reference_observe(backend: PyBulletBackend) -> Observation:
         if point[3] in foot_by_index:
             foot = foot_by_index[point[3]]
             touching[foot] = True
-            forces[foot] += point[9] * np.array(point[7]) + point[10] * np.array(point[11]) + point[12] * np.array(point[13])
+            forces[foot] += (point[9] * np.array(point[7]) + point[10] * np.array(point[11])
+                             + point[12] * np.array(point[13]))
         else:
             non_foot.add(backend._index_to_link[point[3]])
     return Observation(
@@ -48,7 +49,8 @@ def _reference_observe(backend: PyBulletBackend) -> Observation:
         joint_positions_rad={n: s[0] for n, s in zip(backend.joint_names, joint_states)},
         joint_velocities_rad_s={n: s[1] for n, s in zip(backend.joint_names, joint_states)},
         com_position_in_world=(backend._base_mass * np.array(position) + backend._link_masses @ link_com) / total,
-        com_velocity_in_world=(backend._base_mass * np.array(linear) + backend._link_masses @ link_com_velocity) / total,
+        com_velocity_in_world=(backend._base_mass * np.array(linear)
+                               + backend._link_masses @ link_com_velocity) / total,
         foot_contacts={
             foot: FootContact(touching[foot], forces[foot], np.array(link_states[index][4]))
             for foot, index in backend._foot_index.items()
