@@ -34,11 +34,24 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
+from ltl_locomotion.config_paths import resolve_environment
+from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor, RealTimePacer
+from ltl_locomotion.node_main import run_take_loop_node
+from ltl_locomotion.parameters_node import declare
 from ltl_locomotion.take_loop_node import TakeLoop
 from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, SimDiagnostics
+from ltl_planner.environment.environment import Environment
+from ltl_planner.exceptions import LtlPlannerError
+from qp_controller.gait.conversion import GAITS, PlanConversionError, first_plan_from_messages
+from qp_controller.gait.robot_paced import RobotFootholds
+from qp_controller.robot_model import load_robot_model, standing_posture
+from sim_bridge.exceptions import SimBridgeError
+from sim_bridge.fall_detection import detect_fall
 from sim_bridge.leg_clearance import monitor_for
 from sim_bridge.leg_clearance_message import leg_clearance_fields
+from sim_bridge.pybullet_backend import PyBulletBackend
+from sim_bridge.terrain import terrain_from_environment
 
 WORLD_FRAME_ID = "world"
 BASE_FRAME_ID = "base"
@@ -77,12 +90,10 @@ class SimNode(Node):
     def __init__(self, backend_factory):
         """``backend_factory(environment_name_or_path, gui) -> SimBackend``."""
         super().__init__("sim_node")
-        from ltl_locomotion.parameters_node import declare
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
         declare(self, "environment", "env1", "a name in config/environments or a YAML path")
         declare(self, "gui", False, "true or false")
-        from qp_controller.gait.conversion import GAITS
 
         self._gait = declare(self, "gait", "as_planned", f"one of {', '.join(GAITS)}, as controller_node's gait",
                              rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
@@ -213,12 +224,6 @@ class SimNode(Node):
         The robot is reset once, standing on the plan's initial contacts; later plans are the
         controller's business: nothing is moved during a run.
         """
-        from ltl_locomotion.config_paths import resolve_environment
-        from qp_controller.gait.conversion import PlanConversionError, first_plan_from_messages
-        from qp_controller.gait.robot_paced import RobotFootholds
-        from ltl_locomotion.walk import standing_posture
-        from ltl_planner.environment.environment import Environment
-        from qp_controller.robot_model import load_robot_model
 
         environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
         terrain = environment.terrain
@@ -260,14 +265,14 @@ class SimNode(Node):
 
     def run(self) -> int:
         """Reset, wait for the controller, then step in lockstep until stopped; return the exit code."""
-        from sim_bridge.fall_detection import detect_fall
 
         initial_state = self._wait_for_first_plan()
         if initial_state is None:
             return 0
         observation = self._backend.reset(initial_state)
         self._publish_state(observation)
-        self.get_logger().info("reset standing on the plan's initial contacts; waiting for the controller's first command")
+        self.get_logger().info(
+            "reset standing on the plan's initial contacts; waiting for the controller's first command")
         # The first command may take long (the controller builds its model); republish tick 0 so a
         # controller that subscribes late still gets it.
         deadline = time.perf_counter() + self._startup_timeout_s
@@ -325,10 +330,6 @@ class SimNode(Node):
 
 def build_pybullet_backend(environment: str, gui: bool):
     """The PyBullet backend on the environment's terrain and obstacles."""
-    from ltl_locomotion.config_paths import resolve_environment
-    from ltl_planner.environment.environment import Environment
-    from sim_bridge.pybullet_backend import PyBulletBackend
-    from sim_bridge.terrain import terrain_from_environment
 
     world = Environment.from_yaml(resolve_environment(environment))
     return PyBulletBackend(terrain=terrain_from_environment(world), gui=gui)
@@ -336,10 +337,6 @@ def build_pybullet_backend(environment: str, gui: bool):
 
 def main(args=None) -> int:
     """Run the simulator node until SIGINT/SIGTERM, or until the controller stops answering."""
-    from ltl_locomotion.exceptions import LtlLocomotionError
-    from ltl_locomotion.node_main import run_take_loop_node
-    from ltl_planner.exceptions import LtlPlannerError
-    from sim_bridge.exceptions import SimBridgeError
 
     return run_take_loop_node(
         "sim_node",

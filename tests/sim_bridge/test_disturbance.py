@@ -13,7 +13,9 @@ def test_push_force_integrates_to_the_impulse_over_its_ticks():
     forces = np.array([push.force_at_tick(tick) for tick in range(1400, 1700)])
     assert np.count_nonzero(forces[:, 1]) == 100
     np.testing.assert_allclose(forces.sum(axis=0) * 1e-3, [0.0, 5.0, 0.0], rtol=1e-12)
-    assert push.force_at_tick(1499)[1] == 0.0 and push.force_at_tick(1500)[1] == 50.0 and push.force_at_tick(1600)[1] == 0.0
+    assert push.force_at_tick(1499)[1] == 0.0
+    assert push.force_at_tick(1500)[1] == 50.0
+    assert push.force_at_tick(1600)[1] == 0.0
 
 
 def test_push_rejects_a_zero_duration_naming_the_rule():

@@ -1,11 +1,13 @@
 import numpy as np
 import pytest
 
+from ltl_locomotion.config_paths import resolve_environment
+from ltl_planner.environment import Environment
 from sim_bridge.backend import InitialState
 from sim_bridge.exceptions import BackendClosedError, TerrainError
 from sim_bridge.fall_detection import detect_fall
 from sim_bridge.pybullet_backend import PyBulletBackend
-from sim_bridge.terrain import TerrainBox, TerrainDescription, stairs
+from sim_bridge.terrain import TerrainBox, TerrainDescription, stairs, terrain_from_environment
 
 STRAIGHT = InitialState(np.array([0.0, 0.0, 1.01]), 0.0, {})
 
@@ -52,11 +54,6 @@ def test_closed_backend_refuses_to_step():
 
 
 def test_env1_terrain_matches_the_planner_heights_and_builds_in_pybullet():
-    from ltl_locomotion.config_paths import resolve_environment
-    from ltl_planner.environment import Environment
-    from sim_bridge.pybullet_backend import PyBulletBackend
-    from sim_bridge.terrain import terrain_from_environment
-
     environment = Environment.from_yaml(resolve_environment("env1"))
     terrain = terrain_from_environment(environment)
     assert terrain.ground_height_m == pytest.approx(environment.floor_z_m())
