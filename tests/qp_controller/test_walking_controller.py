@@ -1,18 +1,21 @@
 """WalkingController API pieces that need no closed-loop run: stop state, safe command, balance steps."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from ltl_locomotion.walk import flat_scenario, standing_posture
+from qp_controller.gait.walked_plan import with_balance_steps
 from qp_controller.plan import FEET
 from qp_controller.robot_model import load_robot_model
-from qp_controller.walking_controller import ControllerConfig, WalkingController, _with_balance_steps
+from qp_controller.walking_controller import ControllerConfig, WalkingController
 from sim_bridge.pybullet_backend import PyBulletBackend
 
 
 def test_balance_steps_alternate_in_place_beside_the_last_two_feet():
     plan = flat_scenario().plan
-    extended = _with_balance_steps(plan, 4, 0.4)
+    extended = with_balance_steps(plan, 4, 0.4)
     assert len(extended.footsteps) == len(plan.footsteps) + 4
     last, before = plan.footsteps[-1], plan.footsteps[-2]
     middle = 0.5 * (last.position_in_world + before.position_in_world)
@@ -51,8 +54,6 @@ def test_safe_command_is_zero_for_a_non_finite_state():
         observation = backend.reset(standing_posture(robot, plan))
     broken = dict(observation.joint_positions_rad)
     broken[robot.joint_names[0]] = float("nan")
-    from dataclasses import replace
-
     torques = controller.safe_command(replace(observation, joint_positions_rad=broken))
     assert torques == {name: 0.0 for name in robot.joint_names}
     assert FEET == ("left_foot", "right_foot")
