@@ -66,6 +66,8 @@ def small(tmp_path_factory):
     return _world(tmp_path_factory.mktemp("world"), SMALL, "small")
 
 
+# Every comparison runs with timeout_s=None: plan()'s default 30 s wall-clock limit is for users, and
+# on a busy machine it stopped the Python engine on Table I cases before the compiled one's result.
 def assert_same_plan(a, b):
     assert (a.status, a.expanded_nodes, a.generated_nodes, a.reason) == \
            (b.status, b.expanded_nodes, b.generated_nodes, b.reason)
@@ -80,14 +82,14 @@ def assert_same_plan(a, b):
 @pytest.mark.parametrize("heuristic", ["levelset", "levelset_distance", "product", "nearest", "none"])
 @pytest.mark.parametrize("lattice", [EXACT, Lattice()], ids=["exact", "default"])
 def test_engines_agree_on_a_small_world(small, heuristic, lattice):
-    compiled = plan(small, TASK, heuristic=heuristic, lattice=lattice, engine="compiled")
-    python = plan(small, TASK, heuristic=heuristic, lattice=lattice, engine="python")
+    compiled = plan(small, TASK, heuristic=heuristic, lattice=lattice, timeout_s=None, engine="compiled")
+    python = plan(small, TASK, heuristic=heuristic, lattice=lattice, timeout_s=None, engine="python")
     assert compiled.status == "succeeded"
     assert_same_plan(compiled, python)
 
 
 def test_engines_agree_without_duplicate_detection_with_and_without_a_budget(small):
-    kwargs = dict(heuristic="nearest", duplicate_detection=False)
+    kwargs = dict(heuristic="nearest", duplicate_detection=False, timeout_s=None)
     compiled, python = plan(small, TASK, engine="compiled", **kwargs), plan(small, TASK, engine="python", **kwargs)
     assert compiled.status == "succeeded" and compiled.expanded_nodes > 300
     assert_same_plan(compiled, python)
@@ -102,8 +104,8 @@ def test_engines_agree_on_table_i_cases(case):
     env_name, scenario, task = case
     env = Environment.from_yaml(f"config/environments/{env_name}.yaml")
     formula = load_tasks()[task]
-    compiled = plan(env, formula, scenario=scenario, engine="compiled")
-    python = plan(env, formula, scenario=scenario, engine="python")
+    compiled = plan(env, formula, scenario=scenario, timeout_s=None, engine="compiled")
+    python = plan(env, formula, scenario=scenario, timeout_s=None, engine="python")
     assert compiled.status == "succeeded"
     assert_same_plan(compiled, python)
 
@@ -112,7 +114,8 @@ def test_engines_agree_on_env3_polygons_and_walls_up_to_a_budget():
     # env3 has a polygon region and the maze walls; a budget keeps the Python engine's share short.
     env = Environment.from_yaml("config/environments/env3.yaml")
     formula = load_tasks()["phi2"]
-    runs = [plan(env, formula, scenario="scn2", max_expansions=15000, engine=e) for e in ("compiled", "python")]
+    runs = [plan(env, formula, scenario="scn2", max_expansions=15000, timeout_s=None, engine=e)
+            for e in ("compiled", "python")]
     assert runs[0].status == "timeout"
     assert_same_plan(*runs)
 
@@ -210,19 +213,19 @@ def test_foothold_port_matches_the_python_model(tmp_path, name):
 
 @pytest.mark.parametrize("heuristic", ["levelset", "none"])
 def test_engines_agree_with_the_robot_footholds_on_a_small_world(small, heuristic):
-    compiled = plan(small, TASK, heuristic=heuristic, engine="compiled", footholds=ROBOT)
-    python = plan(small, TASK, heuristic=heuristic, engine="python", footholds=ROBOT)
+    compiled = plan(small, TASK, heuristic=heuristic, timeout_s=None, engine="compiled", footholds=ROBOT)
+    python = plan(small, TASK, heuristic=heuristic, timeout_s=None, engine="python", footholds=ROBOT)
     assert compiled.status == "succeeded"
     assert_same_plan(compiled, python)
-    paper = plan(small, TASK, heuristic=heuristic, engine="compiled")
+    paper = plan(small, TASK, heuristic=heuristic, timeout_s=None, engine="compiled")
     assert paper.expanded_nodes != compiled.expanded_nodes  # the model really changes the search
     assert check_plan(small, compiled.footsteps, ROBOT) == []
 
 
 def test_engines_agree_with_the_robot_footholds_on_stairs_and_ramps(tmp_path):
     env = _world(tmp_path, RAMPED, "ramped")
-    compiled = plan(env, "F red", engine="compiled", footholds=ROBOT)
-    python = plan(env, "F red", engine="python", footholds=ROBOT)
+    compiled = plan(env, "F red", timeout_s=None, engine="compiled", footholds=ROBOT)
+    python = plan(env, "F red", timeout_s=None, engine="python", footholds=ROBOT)
     assert compiled.status == "succeeded"
     assert_same_plan(compiled, python)
 
@@ -232,6 +235,7 @@ def test_engines_agree_with_the_robot_footholds_on_shipped_worlds_up_to_a_budget
     env_name, task, budget = case
     env = Environment.from_yaml(f"config/environments/{env_name}.yaml")
     formula = load_tasks()[task]
-    runs = [plan(env, formula, max_expansions=budget, engine=e, footholds=ROBOT) for e in ("compiled", "python")]
+    runs = [plan(env, formula, max_expansions=budget, timeout_s=None, engine=e, footholds=ROBOT)
+            for e in ("compiled", "python")]
     assert runs[0].expanded_nodes == budget
     assert_same_plan(*runs)
