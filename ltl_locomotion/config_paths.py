@@ -14,7 +14,7 @@ def config_directory() -> Path:
         return source_config
     # Installed without the source tree (colcon or a plain pip install): data_files put it here.
     try:
-        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory  # noqa: PLC0415 (optional: only a ROS install has it)
     except ImportError:
         return source_config
     try:

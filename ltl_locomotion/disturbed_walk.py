@@ -12,17 +12,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ltl_locomotion.walk import Scenario, flat_scenario, standing_posture
+from ltl_locomotion.scenario import Scenario
+from ltl_locomotion.walk import flat_scenario
+from qp_controller.fault_injection import inject_solver
+from qp_controller.robot_model import load_robot_model, standing_posture
+from qp_controller.walking_controller import ControllerConfig, WalkingController
+from sim_bridge.disturbance import Push
+from sim_bridge.fall_detection import detect_fall
+from sim_bridge.pybullet_backend import PyBulletBackend
 
 #: A torque counts as over its limit beyond this [N m]: ProxQP meets the QP's torque bounds to its
 #: eps_abs = 1e-6 (a solved tick was measured at 60.00000024 N m on a 60 N m joint; the backend
 #: clips it), so a stricter check would flag solver tolerance, not a fault.
 TORQUE_LIMIT_TOLERANCE_NM = 1e-6
-from qp_controller.robot_model import load_robot_model
-from qp_controller.walking_controller import ControllerConfig, WalkingController
-from sim_bridge.disturbance import Push
-from sim_bridge.fall_detection import detect_fall
-from sim_bridge.pybullet_backend import PyBulletBackend
 
 
 @dataclass(frozen=True)
@@ -57,8 +59,6 @@ def run_disturbed(scenario: Scenario | None = None, push: Push | None = None, so
     if controller is None:
         controller = WalkingController(robot, ControllerConfig())
     if solver_wrapper is not None:
-        from qp_controller.fault_injection import inject_solver  # noqa: PLC0415 (test support only)
-
         inject_solver(controller, solver_wrapper(controller._solver))
     plan = scenario.plan
     limits = None

@@ -22,8 +22,13 @@ import sys
 import threading
 import time
 
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+
 from ltl_locomotion.config_paths import node_params_file, resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
+from ltl_locomotion.launch_watch_node import LaunchWatchNode
 from ltl_locomotion.process_supervisor import ProcessSpec, Supervisor
 from ltl_locomotion.ros_domain import check_domain_id, holder_pid, lease_free_domain, try_lease
 from ltl_locomotion.run_outcome import EXIT_FAILURE, EXIT_SUCCESS, decide
@@ -276,12 +281,6 @@ class _Watcher:
     """The LaunchWatchNode spinning in a thread of its own rclpy context."""
 
     def __init__(self, initial_task: str | None, readers: tuple, domain_id: int):
-        import rclpy
-        from rclpy.executors import SingleThreadedExecutor
-        from rclpy.signals import SignalHandlerOptions
-
-        from ltl_locomotion.launch_watch_node import LaunchWatchNode
-
         self._rclpy = rclpy
         # Our own SIGINT handler orders the shutdown; rclpy must not install one.
         rclpy.init(args=[], domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
@@ -292,8 +291,6 @@ class _Watcher:
         self._thread.start()
 
     def _spin(self) -> None:
-        from rclpy.executors import ExternalShutdownException
-
         try:
             self._executor.spin()
         except ExternalShutdownException:

@@ -4,10 +4,10 @@ import threading
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
 
 from ltl_locomotion.run_outcome import RunObservation
 from ltl_locomotion_msgs.msg import FootstepPlan, PlannerStatus, SimDiagnostics, TaskProgress
-from std_msgs.msg import String
 
 STATUS_QOS = QoSProfile(
     depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL

@@ -68,7 +68,8 @@ def run_one(direction: str, seed: int, magnitude_n_s: float) -> PushRun:
     push = Push(sign * magnitude_n_s * DIRECTIONS[direction], start_s, PUSH_DURATION_S)
     result = run_disturbed(push=push, end_time_s=start_s + PUSH_DURATION_S + SURVIVAL_AFTER_PUSH_S)
     k, fraction = gait_phase(start_s)
-    return PushRun(direction, seed, sign * magnitude_n_s, start_s, k, round(fraction, 3), result.fell, result.fall_detail)
+    return PushRun(direction, seed, sign * magnitude_n_s, start_s, k, round(fraction, 3), result.fell,
+                   result.fall_detail)
 
 
 def run_ladder(direction: str, seed: int, ladder: tuple[float, ...]) -> list[PushRun]:
@@ -123,10 +124,11 @@ def main(argv: list[str] | None = None) -> int:
         s = summarise(direction, LADDERS_N_S[direction], [r for r in runs if r.direction == direction], args.seeds)
         summary[direction] = s
         print(f"{direction}: largest survived by seed [N s] {s['largest_survived_by_seed_n_s']}")
-        print(f"  survived by every seed {s['largest_survived_all_seeds_n_s']} N s, median {s['median_largest_survived_n_s']} N s, "
-              f"best seed {s['largest_survived_any_seed_n_s']} N s")
+        print(f"  survived by every seed {s['largest_survived_all_seeds_n_s']} N s, median "
+              f"{s['median_largest_survived_n_s']} N s, best seed {s['largest_survived_any_seed_n_s']} N s")
         for level in s["levels"]:
-            print(f"  {level['impulse_n_s']:5.1f} N s: fell {level['fell']}/{level['tried']} tried ({level['not_tried']} not tried: above that seed's first fall)")
+            print(f"  {level['impulse_n_s']:5.1f} N s: fell {level['fell']}/{level['tried']} tried "
+                  f"({level['not_tried']} not tried: above that seed's first fall)")
     for r in runs:
         if r.fell:
             print(f"  fall: {r.direction} seed {r.seed} J={r.impulse_n_s:+.1f} N s at t={r.start_time_s:.3f} s "

@@ -4,10 +4,11 @@ Walking flat10, the QP fails (qp_controller.fault_injection: "nan" = NaN problem
 "not_finite_problem", "infeasible" = contradictory bounds -> "infeasible_bounds", both found by the
 adapter's pre-check without calling ProxQP; "crossed_bounds" and "infeasible_combination" -> see
 that module) for a window of consecutive 1 ms ticks starting at one of several gait phases
-(solve calls 1200..1600, t = 1.21..1.61 s: one whole 0.4 s step); meanwhile the controller sends its safe command (joint PD to the posture held when the
-fault began). Per start the window climbs a ladder until the first fall; a window counts as
-survived when no fall is detected up to 1.5 s after it ends and no torque sent was NaN or beyond
-its limit. Prints per start and kind the longest window survived and, with --json, a JSON object.
+(solve calls 1200..1600, t = 1.21..1.61 s: one whole 0.4 s step); meanwhile the controller sends
+its safe command (joint PD to the posture held when the fault began). Per start the window climbs
+a ladder until the first fall; a window counts as survived when no fall is detected up to 1.5 s
+after it ends and no torque sent was NaN or beyond its limit. Prints per start and kind the longest
+window survived and, with --json, a JSON object.
 --adapter-caps solves with SolverSettings() (the adapter's iteration caps, no wall-clock guard)
 instead of ControllerConfig().solver.
 """
@@ -69,7 +70,8 @@ def main(argv: list[str] | None = None) -> int:
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         results = list(pool.map(run_ladder, *zip(*jobs)))
     summary = {"windows_ms": WINDOWS_TICKS, "start_calls": START_CALLS,
-               "solver_settings": "SolverSettings()" if args.adapter_caps else "ControllerConfig().solver", "by_start": []}
+               "solver_settings": "SolverSettings()" if args.adapter_caps else "ControllerConfig().solver",
+               "by_start": []}
     for runs in results:
         survived = [r["window_ms"] for r in runs if not r["fell"] and not r["bad_torque_ticks"]]
         longest = max(survived) if survived else 0

@@ -10,8 +10,8 @@ Three measurements (docs/faults_control.md, "QP faults"):
    corrupted with each qp_controller.fault_injection kind and solved by a solver warm-started on the
    clean QP (as in the walk), then once more (cold: a failure drops the warm start); per setting and
    kind the statuses, and the median and maximum over all these calls of the inner iterations and
-   of the time, wall clock and this thread's CPU time (time.thread_time; the machine is shared, so CPU time is the number to
-   compare).
+   of the time, wall clock and this thread's CPU time (time.thread_time; the machine is shared,
+   so CPU time is the number to compare).
 3. The pre-check's cost per tick (check_problem on the clean recorded QPs, row families cached as in
    the adapter), and on the corrupted ones.
 
@@ -47,7 +47,8 @@ def settings_under_test() -> dict[str, SolverSettings]:
     """The solver settings this benchmark compares (module docstring)."""
     no_guard = float("inf")
     return {
-        "former": SolverSettings(max_iterations=300, max_inner_iterations=20, wall_clock_guard_s=no_guard, precheck=False),
+        "former": SolverSettings(max_iterations=300, max_inner_iterations=20, wall_clock_guard_s=no_guard,
+                                 precheck=False),
         "controller": ControllerConfig().solver,
         "adapter": SolverSettings(wall_clock_guard_s=no_guard),
     }
@@ -128,7 +129,8 @@ def faulted_solves(problems: dict, settings: dict[str, SolverSettings]) -> list[
                     wall.append(solution.solve_time_s)
                     cpu.append(cpu_s)
             rows.append({"settings": label, "kind": kind, "statuses": dict(statuses),
-                         "max_inner_iterations": max(iterations), "median_inner_iterations": statistics.median(iterations),
+                         "max_inner_iterations": max(iterations),
+                         "median_inner_iterations": statistics.median(iterations),
                          "max_cpu_ms": 1e3 * max(cpu), "median_cpu_ms": 1e3 * statistics.median(cpu),
                          "max_wall_ms": 1e3 * max(wall), "median_wall_ms": 1e3 * statistics.median(wall)})
     return rows
@@ -161,7 +163,8 @@ def main(argv: list[str] | None = None) -> int:
     walks, problems = [], {}
     for label, setting in settings.items():
         for scenario in SCENARIOS:
-            summary, sampled = walk(scenario, replace(setting), keep_problems=(label == "adapter" and scenario == "flat10"))
+            summary, sampled = walk(scenario, replace(setting),
+                                    keep_problems=(label == "adapter" and scenario == "flat10"))
             summary["settings"] = label
             walks.append(summary)
             problems.update(sampled)
@@ -172,11 +175,12 @@ def main(argv: list[str] | None = None) -> int:
                   f"p50 {summary['inner_iterations']['p50']:.0f} p99 {summary['inner_iterations']['p99']:.0f} "
                   f"max {summary['inner_iterations']['max']}", flush=True)
     # The adapter's caps without the pre-check: what a fault it cannot see costs at most.
-    faults = faulted_solves(problems, {**settings, "adapter, no pre-check": replace(settings["adapter"], precheck=False)})
+    faults = faulted_solves(problems, {**settings, "adapter, no pre-check": replace(settings["adapter"],
+                                                                                    precheck=False)})
     for row in faults:
         print(f"{row['settings']:21s} {row['kind']:22s} {row['statuses']} inner iterations max "
-              f"{row['max_inner_iterations']} | CPU median {row['median_cpu_ms']:.3f} ms max {row['max_cpu_ms']:.3f} ms "
-              f"| wall max {row['max_wall_ms']:.3f} ms", flush=True)
+              f"{row['max_inner_iterations']} | CPU median {row['median_cpu_ms']:.3f} ms max "
+              f"{row['max_cpu_ms']:.3f} ms | wall max {row['max_wall_ms']:.3f} ms", flush=True)
     cost = precheck_cost(problems, settings["adapter"].eps_abs)
     print("pre-check CPU per call [µs]: " + ", ".join(f"{k} {v:.1f}" for k, v in cost.items()))
     ok = all(not w["fell"] and w["safe_ticks_walking"] == 0 for w in walks)

@@ -25,7 +25,14 @@ from pathlib import Path
 
 import numpy as np
 
+from ltl_locomotion.bag.exceptions import BagError
+from ltl_locomotion.bag.reader import iter_messages
+from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import BagContentError, LtlLocomotionError
+from ltl_planner.automaton import translate
+from ltl_planner.environment.environment import Environment
+from ltl_planner.exceptions import LtlPlannerError
+from ltl_planner.monitor import TaskMonitor
 
 REPORT_TOPICS = (
     "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/sim/com", "/sim/diagnostics",
@@ -61,7 +68,6 @@ class RunRecord:
 
 def read_run(bag_path: str) -> RunRecord:
     """Stream the bag once and keep what the report needs."""
-    from ltl_locomotion.bag.reader import iter_messages
 
     record = RunRecord()
     for topic, _type_name, log_time_ns, message in iter_messages(bag_path, REPORT_TOPICS):
@@ -109,7 +115,6 @@ def recorded_environment_path(record: RunRecord):
     Raises:
         ConfigPathError: neither exists here.
     """
-    from ltl_locomotion.config_paths import resolve_environment
 
     path = record.environment.get("path")
     if isinstance(path, str) and Path(path).is_file():
@@ -133,8 +138,6 @@ def _steps_walked(controller: list) -> int:
 
 def offline_verdict(record: RunRecord, environment) -> tuple:
     """(verdict, automaton states over time) of the task on the recorded CoM trace."""
-    from ltl_planner.automaton import translate
-    from ltl_planner.monitor import TaskMonitor
 
     task = record.footsteps.task
     monitor = TaskMonitor(translate(task), lambda c: environment.label(float(c[0]), float(c[1]), float(c[2])))
@@ -297,8 +300,10 @@ def summarise(record: RunRecord, bag_path: str, environment=None, offline=None) 
             "mean": float(np.mean(placement_errors)) if placement_errors else None,
             "max": float(np.max(placement_errors)) if placement_errors else None,
         },
-        "qp_solve_time": _percentiles_ms([m.qp_solve_time_s for m in record.controller if m.solver_status != "not_run"]),
-        "tick_compute_time": _percentiles_ms([m.tick_compute_time_s for m in record.controller if m.solver_status != "not_run"]),
+        "qp_solve_time": _percentiles_ms([m.qp_solve_time_s for m in record.controller
+                                          if m.solver_status != "not_run"]),
+        "tick_compute_time": _percentiles_ms([m.tick_compute_time_s for m in record.controller
+                                              if m.solver_status != "not_run"]),
         "safe_command_ticks": max((m.safe_command_count for m in record.controller), default=0),
         "missed_commands": max((d.missed_commands for d in record.sim_diagnostics), default=0),
         "real_time_factor": rtf_wall,
@@ -324,8 +329,6 @@ def parse_arguments(argv) -> argparse.Namespace:
 def main(argv=None) -> int:
     """Print the JSON summary and write the plots; 0 on success, 2 on an unreadable bag."""
     options = parse_arguments(argv)
-    from ltl_locomotion.bag.exceptions import BagError
-    from ltl_planner.exceptions import LtlPlannerError
 
     try:
         record = read_run(options.bag)
@@ -334,9 +337,6 @@ def main(argv=None) -> int:
         states = []
         environment_source = None
         if record.footsteps is not None and (options.env or record.environment is not None):
-            from ltl_locomotion.config_paths import resolve_environment
-            from ltl_planner.environment.environment import Environment
-
             if options.env:
                 environment_path, environment_source = resolve_environment(options.env), "--env"
             else:
@@ -350,9 +350,10 @@ def main(argv=None) -> int:
         print(f"ltl_report: {error}", file=sys.stderr)
         return 2
     out_dir = Path(options.out) if options.out else Path(options.bag).with_name(Path(options.bag).stem + "_report")
-    from ltl_locomotion.report_plots import write_plots
 
     steps = step_evidence(record)
+    from ltl_locomotion.report_plots import write_plots  # noqa: PLC0415 (start-up: matplotlib takes ~3 s)
+
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "steps.json").write_text(json.dumps(steps, indent=1) + "\n", encoding="utf-8")
     summary["steps_file"] = str(out_dir / "steps.json")

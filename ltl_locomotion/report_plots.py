@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt  # noqa: E402 (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
 from ltl_planner.plot import draw_environment  # noqa: E402 (the same world drawing as ltl_plan_plot)
+from qp_controller.gait.conversion import ConversionSettings  # noqa: E402
 
 
 def _stamp_s(header) -> float:
@@ -80,7 +81,8 @@ def _draw_step_evidence(figure, steps: list, end: dict | None) -> None:
     axes[1].set_ylim(0, radius_mm * 1.05)
     axes[1].set_ylabel(f"to edge [mm]\n(cap {radius_mm:.0f})")
     clearance = _values(steps, "swing_min_clearance_m")
-    axes[2].plot(index, clearance, ".-", color="tab:purple", label="swing min clearance (terrain above the lower level)")
+    axes[2].plot(index, clearance, ".-", color="tab:purple",
+                 label="swing min clearance (terrain above the lower level)")
     axes[2].plot(index, _values(steps, "leg_terrain_distance_m"), ".-", color="tab:red",
                  label="closest thigh/shank-terrain (PyBullet; gap: none within 0.1 m)")
     axes[2].axhline(0.0, color="black", linewidth=0.8)
@@ -148,8 +150,6 @@ def write_plots(record, offline_states: list, out_dir: Path, environment=None, s
     if offline_states:
         axes.step(record.com_time_s, offline_states, where="post", linestyle="--", label="offline, recorded CoM")
     if record.com_plan is not None and record.com_plan.samples:
-        from qp_controller.gait.conversion import ConversionSettings
-
         # Plan time 0 is the end of the initial double support the controller adds before step 0.
         start_s = (_stamp_s(record.controller[0].header) if record.controller else 0.0) + \
             ConversionSettings().initial_double_support_s

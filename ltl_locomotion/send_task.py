@@ -9,6 +9,12 @@ import argparse
 import sys
 import time
 
+import rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from ltl_locomotion_msgs.msg import PlannerStatus
+
 FINAL_STATES = ("succeeded", "infeasible", "rejected", "failed", "preempted")
 EXIT_SUCCEEDED = 0
 EXIT_NOT_SUCCEEDED = 1
@@ -30,11 +36,6 @@ def parse_arguments(argv: list | None) -> argparse.Namespace:
 def main(argv: list | None = None) -> int:
     """Send the task, print its status updates, exit 0 only on ``succeeded``."""
     options = parse_arguments(argv)
-    import rclpy
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    from std_msgs.msg import String
-
-    from ltl_locomotion_msgs.msg import PlannerStatus
 
     rclpy.init(args=[])
     node = rclpy.create_node("ltl_send_task")
@@ -50,7 +51,8 @@ def main(argv: list | None = None) -> int:
         if message.state in FINAL_STATES:
             final.append(message)
 
-    status_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    status_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
     publisher = node.create_publisher(String, "/task", 10)
     # Transient local: even a `rejected` that comes back within a millisecond is not missed.
     subscription = node.create_subscription(PlannerStatus, "/planner/status", on_status, status_qos)

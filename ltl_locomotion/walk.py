@@ -21,31 +21,20 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
-import pinocchio as pin
+import yaml
 
+from ltl_locomotion.config_paths import config_directory
+from ltl_locomotion.scenario import Scenario
 from qp_controller.lip_plan import lip_walking_plan
-from qp_controller.plan import FEET, WalkingPlan
-from qp_controller.robot_model import RobotModel, load_robot_model
+from qp_controller.robot_model import load_robot_model, standing_posture
 from qp_controller.step_report import StepEvidence, StepReport, TerrainGeometry, swing_foot_of_phase
 from qp_controller.walking_controller import ControllerConfig, WalkingController
-from sim_bridge.backend import InitialState
 from sim_bridge.fall_detection import detect_fall
 from sim_bridge.leg_clearance import LegClearanceMonitor, distance_or_nan
 from sim_bridge.pybullet_backend import PyBulletBackend
 from sim_bridge.terrain import TerrainBox, TerrainDescription, stairs
 
 SCENARIOS = ("flat10", "stairs4", "turns30", "env1")
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """A terrain and the plan to walk on it."""
-
-    name: str
-    terrain: TerrainDescription
-    plan: WalkingPlan
-    # Controller settings this scenario needs (None: ControllerConfig() defaults).
-    config: ControllerConfig | None = None
 
 
 @dataclass(frozen=True)
@@ -112,36 +101,6 @@ def turns_scenario() -> Scenario:
     return Scenario("turns30", terrain, lip_walking_plan(lengths, turns, terrain.height_at))
 
 
-def standing_posture(robot: RobotModel, plan: WalkingPlan) -> InitialState:
-    """Joint angles and base pose with both feet on their initial footsteps and the CoM at the
-    plan's first CoM sample (a point-footed robot cannot stand: the plan's small lean ahead of
-    the feet starts the walk)."""
-    left = next(f for f in plan.footsteps[:2] if f.foot == FEET[0]).position_in_world
-    right = next(f for f in plan.footsteps[:2] if f.foot == FEET[1]).position_in_world
-    data = robot.model.createData()
-    base = np.array([0.5 * (left[0] + right[0]), 0.5 * (left[1] + right[1]), 0.0])
-    base[2] = max(left[2], right[2]) + plan.com_height_m + 0.22
-    joints: dict[str, float] = {}
-    for _ in range(30):
-        joints = {}
-        for side, foot in (("left", left), ("right", right)):
-            hip = base + np.array([0.0, 0.1 if side == "left" else -0.1, 0.0])
-            dx, dy, dz = foot - hip
-            roll = float(np.arctan2(dy, -dz))
-            sagittal_z = -np.hypot(dy, dz)
-            distance = min(np.hypot(dx, sagittal_z), 0.999)
-            knee = float(np.arccos(2.0 * distance**2 - 1.0))
-            alpha = float(np.arctan2(-dx, -sagittal_z))
-            joints.update({f"{side}_hip_yaw": 0.0, f"{side}_hip_roll": roll,
-                           f"{side}_hip_pitch": alpha - knee / 2.0, f"{side}_knee": knee})
-        q = np.concatenate([base, [0, 0, 0, 1], [joints[n] for n in robot.joint_names]])
-        com = pin.centerOfMass(robot.model, data, q)
-        target_com = plan.com_samples_in_world[0, 1:3]
-        base[:2] += target_com - com[:2]
-        base[2] += max(left[2], right[2]) - 0.01 + plan.com_height_m - com[2]
-    return InitialState(base_position_in_world=base, base_yaw_rad=0.0, joint_positions_rad=joints)
-
-
 def terrain_geometry(terrain: TerrainDescription) -> TerrainGeometry:
     """The per-step evidence's view of a scenario's terrain: its walking-surface height, and, when
     that height is the planner's (which leaves obstacles out), the boxes standing above it blocked."""
@@ -199,7 +158,8 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
                     last_landed = record.foot
                 swing = swing_foot_of_phase(diagnostics.phase, last_landed)
                 if swing is not None:
-                    steps.add_swing_sample(observation.time_s, swing, observation.foot_contacts[swing].position_in_world)
+                    steps.add_swing_sample(observation.time_s, swing,
+                                           observation.foot_contacts[swing].position_in_world)
             if diagnostics.solver_status != "not_run":
                 solve_ms.append(diagnostics.qp_solve_time_s * 1e3)
                 tick_ms.append(diagnostics.tick_compute_time_s * 1e3)
@@ -253,16 +213,15 @@ def parse_scenario_name(name: str) -> str | tuple[str, str]:
     """
     if name in SCENARIOS:
         return name
-    from ltl_locomotion.config_paths import config_directory  # noqa: PLC0415
-    import yaml  # noqa: PLC0415
-
     environment, _, task = name.partition(":")
     if not task:
-        raise argparse.ArgumentTypeError(f"{name!r}: expected one of {', '.join(SCENARIOS)} or ENV:TASK such as env3:phi1")
+        raise argparse.ArgumentTypeError(
+            f"{name!r}: expected one of {', '.join(SCENARIOS)} or ENV:TASK such as env3:phi1")
     environments = sorted(p.stem for p in (config_directory() / "environments").glob("*.yaml"))
     if environment not in environments:
         raise argparse.ArgumentTypeError(
-            f"{name!r}: environment {environment!r} is not in config/environments ({', '.join(environments)}); fix: use one of them")
+            f"{name!r}: environment {environment!r} is not in config/environments "
+            f"({', '.join(environments)}); fix: use one of them")
     tasks = yaml.safe_load((config_directory() / "tasks.yaml").read_text())
     if task not in tasks:
         raise argparse.ArgumentTypeError(
@@ -274,7 +233,7 @@ def build_scenario(name: str) -> Scenario:
     """The Scenario called ``name`` (one of SCENARIOS, or ENV:TASK: parse_scenario_name)."""
     parsed = parse_scenario_name(name)
     if isinstance(parsed, tuple):
-        from ltl_locomotion.walk_env1 import task_scenario  # noqa: PLC0415 (needs the planner)
+        from ltl_locomotion.walk_env1 import task_scenario  # noqa: PLC0415 (start-up: the planner and scipy take ~2 s)
 
         return task_scenario(*parsed)
     if name == "flat10":
@@ -283,7 +242,7 @@ def build_scenario(name: str) -> Scenario:
         return stairs_scenario()
     if name == "turns30":
         return turns_scenario()
-    from ltl_locomotion.walk_env1 import env1_scenario  # noqa: PLC0415 (needs the planner)
+    from ltl_locomotion.walk_env1 import env1_scenario  # noqa: PLC0415 (start-up: the planner and scipy take ~2 s)
 
     return env1_scenario()
 

@@ -4,14 +4,15 @@ the acceptance benchmark of issue 12 — whole tasks walked through the real gra
 Each run is ``ltl_launch --env E --task T --record BAG --until-done --timeout S`` (a subprocess of
 the virtual environment's bin folder, one at a time); its bag is then read offline (ltl_report's
 functions, no ROS graph). Per run it prints: the launcher's outcome line, steps walked (controller
-touchdowns) of the robot steps the controller was given, fell, the live task monitor's verdict, simulation time, wall time,
-safe-command ticks while walking (the stop state before the walk and the safe command after a
-fall are not counted; the JSON has the total too), missed lockstep commands, and the closest thigh/shank–terrain distance
-(PyBullet, /sim/diagnostics). A plan the planner does not find (infeasible, failed) is a run that
-ends with ``PLANNER ...`` and 0 steps: it is reported, not skipped. Tasks are names in
-config/tasks.yaml, environments names in config/environments. The walk is not bit-reproducible run
-to run (lockstep timing under load), hence several runs per task. Each run talks on a ROS domain the
-bench leases for it (ltl_locomotion.ros_domain), so it never hears another graph on this machine.
+touchdowns) of the robot steps the controller was given, fell, the live task monitor's verdict,
+simulation time, wall time, safe-command ticks while walking (the stop state before the walk and
+the safe command after a fall are not counted; the JSON has the total too), missed lockstep
+commands, and the closest thigh/shank–terrain distance (PyBullet, /sim/diagnostics). A plan the
+planner does not find (infeasible, failed) is a run that ends with ``PLANNER ...`` and 0 steps: it
+is reported, not skipped. Tasks are names in config/tasks.yaml, environments names in
+config/environments. The walk is not bit-reproducible run to run (lockstep timing under load), hence
+several runs per task. Each run talks on a ROS domain the bench leases for it
+(ltl_locomotion.ros_domain), so it never hears another graph on this machine.
 """
 
 import argparse
@@ -26,8 +27,11 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ltl_locomotion.config_paths import config_directory
 from ltl_locomotion.exceptions import LtlLocomotionError
+from ltl_locomotion.report import evidence_summary, read_run, step_evidence, summarise
 from ltl_locomotion.ros_domain import lease_free_domain
+from ltl_planner.tasks import load_tasks
 
 DEFAULT_TASKS = ("env1:phi1", "env1:phi2", "env2:phi1", "env3:phi1")
 OUTCOME_PREFIX = "ltl_launch: "
@@ -130,7 +134,6 @@ def _value(entry, key: str = "value") -> float:
 def run_once(bin_dir: Path, environment: str, task: str, formula: str, run: int, out_dir: Path,
              timeout_sim_s: float, plan_timeout_s: float, extra: list[str]) -> BenchRun:
     """Walk one task once through the graph and read its bag."""
-    from ltl_locomotion.report import evidence_summary, read_run, step_evidence, summarise
 
     stem = f"{environment}_{task}_run{run}"
     bag, log = out_dir / f"{stem}.mcap", out_dir / f"{stem}.log"
@@ -160,14 +163,16 @@ def run_once(bin_dir: Path, environment: str, task: str, formula: str, run: int,
     log_text = log.read_text(encoding="utf-8", errors="replace")
     outcome = _outcome_line(log_text)
     if not outcome:
-        outcome = f"no outcome line (exit {exit_code}{', stopped after ' + format(wall_limit_s, 'g') + ' s wall' if exit_code == 130 else ''}); see {log}"
+        stopped = f", stopped after {wall_limit_s:g} s wall" if exit_code == 130 else ""
+        outcome = f"no outcome line (exit {exit_code}{stopped}); see {log}"
     summary, evidence, walking_safe = {}, {}, 0
     if bag.exists():
         try:
             record = read_run(str(bag))
             summary = summarise(record, str(bag))
             evidence = evidence_summary(record, step_evidence(record))
-            walking_safe = sum(1 for m in record.controller if m.safe_command_active and m.phase not in ("stop", "fallen"))
+            walking_safe = sum(1 for m in record.controller
+                               if m.safe_command_active and m.phase not in ("stop", "fallen"))
         except LtlLocomotionError as error:
             outcome += f"; bag unreadable: {error}"
     leg = evidence.get("min_leg_terrain_distance_m")
@@ -229,8 +234,10 @@ def parse_arguments(argv) -> argparse.Namespace:
                         help=f"comma-separated ENV:TASK pairs (default {','.join(DEFAULT_TASKS)})")
     parser.add_argument("--timeout", type=float, default=150.0,
                         help="simulation seconds per run before TIMEOUT (ltl_launch --timeout; default 150)")
-    parser.add_argument("--plan-timeout", type=float, default=120.0, help="wall seconds to wait for a plan (default 120)")
-    parser.add_argument("--out", default="runs/walk_bench", help="folder for the bags and logs (default runs/walk_bench)")
+    parser.add_argument("--plan-timeout", type=float, default=120.0,
+                        help="wall seconds to wait for a plan (default 120)")
+    parser.add_argument("--out", default="runs/walk_bench",
+                        help="folder for the bags and logs (default runs/walk_bench)")
     parser.add_argument("--launch-arg", action="append", default=[],
                         help="extra ltl_launch argument, repeatable (e.g. --launch-arg=--param --launch-arg=NODE.P:=V)")
     parser.add_argument("--json", action="store_true", help="print a JSON object of every run as the last line")
@@ -245,8 +252,6 @@ def parse_arguments(argv) -> argparse.Namespace:
 def main(argv=None) -> int:
     """Walk every task --runs times; 0 when every run satisfied its task without a fall or safe command."""
     options = parse_arguments(argv)
-    from ltl_locomotion.config_paths import config_directory
-    from ltl_planner.tasks import load_tasks
 
     tasks = load_tasks()
     environments = sorted(path.stem for path in (config_directory() / "environments").glob("*.yaml"))
@@ -271,9 +276,11 @@ def main(argv=None) -> int:
             runs.append(result)
             print(format_row(result), flush=True)
     summary = totals(runs)
-    print(f"satisfied {summary['satisfied']}/{summary['runs']}, falls {summary['falls']}, no plan {summary['no_plan']}, "
+    closest_m = summary['min_leg_terrain_distance_m']
+    print(f"satisfied {summary['satisfied']}/{summary['runs']}, falls {summary['falls']}, "
+          f"no plan {summary['no_plan']}, "
           f"safe-command ticks {summary['safe_command_ticks']}, min leg-terrain distance "
-          f"{_mm(summary['min_leg_terrain_distance_m'] if summary['min_leg_terrain_distance_m'] is not None else float('nan'))} mm")
+          f"{_mm(closest_m if closest_m is not None else float('nan'))} mm")
     if options.json:
         print(json.dumps({"runs": [r.as_json() for r in runs], "totals": summary}))
     ok = summary["satisfied"] == summary["runs"] and summary["falls"] == 0 and summary["safe_command_ticks"] == 0

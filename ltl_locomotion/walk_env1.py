@@ -13,6 +13,11 @@ import numpy as np
 import yaml
 
 from ltl_locomotion.config_paths import config_directory, resolve_environment
+from ltl_locomotion.exceptions import LtlLocomotionError
+from ltl_locomotion.scenario import Scenario
+from ltl_planner.environment import Environment
+from ltl_planner.environment.footholds import FootholdModel
+from ltl_planner.planner import plan
 from qp_controller.gait.robot_paced import (
     ROBOT_PACED_CONTROLLER_CONFIG,
     RobotFootholds,
@@ -21,7 +26,6 @@ from qp_controller.gait.robot_paced import (
 )
 from qp_controller.lip_plan import _com_samples
 from qp_controller.plan import FEET, Footstep, WalkingPlan
-from ltl_planner.environment.footholds import FootholdModel
 from sim_bridge.terrain import terrain_from_environment
 
 FOOT_RADIUS_M = 0.01
@@ -41,7 +45,8 @@ def _foot_xyz(x: float, y: float, z: float, heading_rad: float, foot: str) -> np
 
 
 def walking_plan_from_result(
-    result, environment, time_scale: float = 1.0, keyframe_bounds: bool = True, com_height_override_m: float | None = None
+    result, environment, time_scale: float = 1.0, keyframe_bounds: bool = True,
+    com_height_override_m: float | None = None
 ) -> WalkingPlan:
     """WalkingPlan (qp_controller.plan) for a succeeded ``PlanResult`` on ``environment``.
 
@@ -84,7 +89,8 @@ def walking_plan_from_result(
     return WalkingPlan(
         tuple(footsteps), samples, com_height_m=com_height_m, terrain_height_m=environment.terrain.height_scalar,
         step_length_bounds_m=(min(values.step_length_m), max(values.step_length_m)) if keyframe_bounds else None,
-        apex_velocity_bounds_m_s=(min(values.apex_velocity_mps), max(values.apex_velocity_mps)) if keyframe_bounds else None,
+        apex_velocity_bounds_m_s=(min(values.apex_velocity_mps),
+                                  max(values.apex_velocity_mps)) if keyframe_bounds else None,
     )
 
 
@@ -110,15 +116,11 @@ def task_scenario(
     Raises:
         LtlLocomotionError: an unknown task, or the planner found no plan.
     """
-    from ltl_locomotion.exceptions import LtlLocomotionError  # noqa: PLC0415
-    from ltl_locomotion.walk import Scenario  # noqa: PLC0415 (walk imports this module lazily)
-    from ltl_planner.environment import Environment  # noqa: PLC0415
-    from ltl_planner.planner import plan  # noqa: PLC0415
-
     environment = Environment.from_yaml(resolve_environment(environment_name))
     tasks = yaml.safe_load((config_directory() / "tasks.yaml").read_text())
     if task not in tasks:
-        raise LtlLocomotionError(f"task {task!r} is not in config/tasks.yaml ({', '.join(tasks)}); fix: use one of them")
+        raise LtlLocomotionError(
+            f"task {task!r} is not in config/tasks.yaml ({', '.join(tasks)}); fix: use one of them")
     # Robot-paced: the planner checks this robot's feet (ltl_planner/environment/footholds.py).
     model = (footholds if footholds is not None else FootholdModel()) if robot_paced else None
     result = plan(environment, tasks[task], scenario=scenario, timeout_s=120.0, footholds=model)

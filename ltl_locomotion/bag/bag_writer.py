@@ -52,7 +52,8 @@ class BagWriter:
         self.config = config or BagWriterConfig()
         if self.config.compression not in COMPRESSIONS:
             raise PlaybackArgumentError(
-                "--compression", self.config.compression, f"must be one of {', '.join(COMPRESSIONS)}", "pick one of them"
+                "--compression", self.config.compression, f"must be one of {', '.join(COMPRESSIONS)}",
+                "pick one of them"
             )
         self.path = path
         directory = os.path.dirname(os.path.abspath(path))

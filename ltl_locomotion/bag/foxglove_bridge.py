@@ -13,6 +13,12 @@ import signal
 import sys
 from typing import List, Optional
 
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+
+from ltl_locomotion.bag.command_line import split_ros_args
+from ltl_locomotion.bag.graph_subscriber_node import TopicSelection
+
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
 
@@ -29,20 +35,15 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[List[str]] = None) -> int:
     """Entry point of the bridge; returns the exit code (2 on bad arguments or missing package)."""
-    from ltl_locomotion.bag.command_line import split_ros_args
-
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        import foxglove
+        import foxglove  # noqa: PLC0415 (optional: foxglove-sdk, only this command needs it)
     except ImportError:
         print("ltl_foxglove_bridge: error: the Python package 'foxglove' is missing; "
               "install it with: .venv/bin/pip install foxglove-sdk==0.30.3", file=sys.stderr)
         return 2
-    import rclpy
-    from rclpy.signals import SignalHandlerOptions
-
-    from ltl_locomotion.bag.foxglove_bridge_node import FoxgloveBridgeNode
-    from ltl_locomotion.bag.graph_subscriber_node import TopicSelection
+    # The node module stands on foxglove-sdk too: imported once the package is known to be there.
+    from ltl_locomotion.bag.foxglove_bridge_node import FoxgloveBridgeNode  # noqa: PLC0415 (optional: foxglove-sdk)
 
     tool_argv, ros_argv = split_ros_args(argv)
     args = build_parser().parse_args(tool_argv)

@@ -74,7 +74,8 @@ class FoxgloveBridgeNode(Node):
             schema=foxglove.Schema(name=type_name, encoding=SCHEMA_ENCODING, data=definition.text.encode("utf-8")),
             message_encoding=MESSAGE_ENCODING,
             context=self._foxglove_context,
-            metadata={"offered_qos_profiles": encode_offered_qos_profiles(offers), "topic_type_hash": definition.type_hash},
+            metadata={"offered_qos_profiles": encode_offered_qos_profiles(offers),
+                      "topic_type_hash": definition.type_hash},
         )
         latched_depths = [offer.depth for offer in offers if offer.durability == "transient_local"]
         if latched_depths:

@@ -34,12 +34,14 @@ class PlaybackOptions:
 def parse_remap(value: str) -> Tuple[str, str]:
     """Parse ``FROM:=TO`` into absolute topic names."""
     if value.count(":=") != 1:
-        raise PlaybackArgumentError("--remap", value, "must be FROM:=TO with exactly one ':='", "e.g. --remap /joint_states:=/replay/joint_states")
+        raise PlaybackArgumentError("--remap", value, "must be FROM:=TO with exactly one ':='",
+                                    "e.g. --remap /joint_states:=/replay/joint_states")
     source, target = (part.strip() for part in value.split(":="))
     for name in (source, target):
         if not re.fullmatch(r"/?[A-Za-z_~][A-Za-z0-9_/~{}]*", name) or "//" in name or name.endswith("/"):
             raise PlaybackArgumentError(
-                "--remap", value, f"'{name}' is not a valid topic name", "use names like /plan/footsteps (letters, digits, _ and /)"
+                "--remap", value, f"'{name}' is not a valid topic name",
+                "use names like /plan/footsteps (letters, digits, _ and /)"
             )
     return ("/" + source.lstrip("/"), "/" + target.lstrip("/"))
 
@@ -52,7 +54,8 @@ def compile_exclude_regex(value: Optional[str]) -> Optional["re.Pattern"]:
         return re.compile(value)
     except re.error as error:
         raise PlaybackArgumentError(
-            "--exclude-topics", value, f"is not a valid regular expression ({error})", "quote it and fix the pattern, e.g. '^/viz/'"
+            "--exclude-topics", value, f"is not a valid regular expression ({error})",
+            "quote it and fix the pattern, e.g. '^/viz/'"
         ) from error
 
 
@@ -63,11 +66,14 @@ def check_options(options: PlaybackOptions) -> None:
     if options.clock_hz is not None and not options.clock_hz > 0.0:
         raise PlaybackArgumentError("--clock", str(options.clock_hz), "must be > 0 Hz", "e.g. --clock 100")
     if options.start_offset_s < 0.0:
-        raise PlaybackArgumentError("--start-offset", str(options.start_offset_s), "must be >= 0 s", "give seconds from the bag start")
+        raise PlaybackArgumentError("--start-offset", str(options.start_offset_s), "must be >= 0 s",
+                                    "give seconds from the bag start")
     if options.playback_duration_s is not None and not options.playback_duration_s > 0.0:
-        raise PlaybackArgumentError("--playback-duration", str(options.playback_duration_s), "must be > 0 s", "omit it to play to the end")
+        raise PlaybackArgumentError("--playback-duration", str(options.playback_duration_s), "must be > 0 s",
+                                    "omit it to play to the end")
     if options.delay_s < 0.0:
-        raise PlaybackArgumentError("--delay", str(options.delay_s), "must be >= 0 s", "give seconds to wait before playing")
+        raise PlaybackArgumentError("--delay", str(options.delay_s), "must be >= 0 s",
+                                    "give seconds to wait before playing")
     compile_exclude_regex(options.exclude_regex)
 
 

@@ -54,7 +54,8 @@ def encode_offered_qos_profiles(profiles: List[QosProfile]) -> str:
         lines += _duration_lines("lifespan", profile.lifespan_ns)
         lines.append(f"  liveliness: {profile.liveliness}")
         lines += _duration_lines("liveliness_lease_duration", profile.liveliness_lease_duration_ns)
-        lines.append(f"  avoid_ros_namespace_conventions: {'true' if profile.avoid_ros_namespace_conventions else 'false'}")
+        avoid = "true" if profile.avoid_ros_namespace_conventions else "false"
+        lines.append(f"  avoid_ros_namespace_conventions: {avoid}")
     return "\n".join(lines)
 
 
@@ -129,7 +130,8 @@ def playback_profile(profiles: List[QosProfile]) -> QosProfile:
         return QosProfile()
     first = profiles[0]
     for other in profiles[1:]:
-        if (other.reliability, other.durability, other.deadline_ns, other.liveliness, other.liveliness_lease_duration_ns) != (
+        if (other.reliability, other.durability, other.deadline_ns, other.liveliness,
+            other.liveliness_lease_duration_ns) != (
             first.reliability, first.durability, first.deadline_ns, first.liveliness, first.liveliness_lease_duration_ns
         ):
             return QosProfile()

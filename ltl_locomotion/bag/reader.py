@@ -58,7 +58,8 @@ class BagSummary:
 def check_bag_path(path: str) -> None:
     """Raise BagFileError unless ``path`` is a readable file starting with the MCAP magic."""
     if not os.path.exists(path):
-        raise BagFileError(path, "no such file", "give the path of an .mcap file written by ltl_record or ros2 bag record")
+        raise BagFileError(path, "no such file",
+                           "give the path of an .mcap file written by ltl_record or ros2 bag record")
     if os.path.isdir(path):
         raise BagFileError(path, "is a directory", "give the .mcap file inside it, not the bag directory")
     try:
@@ -68,7 +69,8 @@ def check_bag_path(path: str) -> None:
         raise BagFileError(path, f"cannot be read ({error.strerror})", "check its permissions") from error
     if magic != MCAP_MAGIC:
         raise BagFileError(
-            path, f"is not an MCAP file (starts with {magic[:8]!r})", "record it with ltl_record or ros2 bag record -s mcap"
+            path, f"is not an MCAP file (starts with {magic[:8]!r})",
+            "record it with ltl_record or ros2 bag record -s mcap"
         )
 
 

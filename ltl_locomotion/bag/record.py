@@ -14,8 +14,14 @@ import signal
 import sys
 from typing import List, Optional
 
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+
 from ltl_locomotion.bag.bag_writer import COMPRESSIONS, BagWriter, BagWriterConfig
+from ltl_locomotion.bag.command_line import split_ros_args
 from ltl_locomotion.bag.exceptions import BagError, PlaybackArgumentError
+from ltl_locomotion.bag.graph_subscriber_node import TopicSelection
+from ltl_locomotion.bag.recorder_node import BagWriterThread, RecorderConfig, RecorderNode
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -44,13 +50,6 @@ def _validated_regex(value: Optional[str]) -> Optional[str]:
 
 def main(argv: Optional[List[str]] = None) -> int:
     """Entry point of ltl_record; returns the exit code (2 on bad arguments)."""
-    import rclpy
-    from rclpy.signals import SignalHandlerOptions
-
-    from ltl_locomotion.bag.graph_subscriber_node import TopicSelection
-    from ltl_locomotion.bag.recorder_node import BagWriterThread, RecorderConfig, RecorderNode
-
-    from ltl_locomotion.bag.command_line import split_ros_args
 
     argv = list(sys.argv[1:] if argv is None else argv)
     tool_argv, ros_argv = split_ros_args(argv)

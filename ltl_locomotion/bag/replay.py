@@ -14,7 +14,22 @@ import signal
 import sys
 from typing import List, Optional
 
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+
+from ltl_locomotion.bag.command_line import split_ros_args
 from ltl_locomotion.bag.exceptions import BagError
+from ltl_locomotion.bag.keyboard import TerminalKeyboard
+from ltl_locomotion.bag.playback_schedule import (
+    PlaybackOptions,
+    check_options,
+    check_topics_exist,
+    parse_remap,
+    select_messages,
+    topic_selected,
+)
+from ltl_locomotion.bag.reader import check_bag_path, iter_raw_messages, read_topics
+from ltl_locomotion.bag.replay_node import ReplayNode
 
 DEFAULT_CLOCK_HZ = 40.0  # ros2 bag play --clock default
 
@@ -41,18 +56,19 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--start-offset", type=float, default=0.0, help="start this many seconds into the bag")
     parser.add_argument("--start-paused", action="store_true", help="start paused (space resumes)")
     parser.add_argument("--playback-duration", type=float, default=None, help="play only this many bag seconds")
-    parser.add_argument("--delay", "-d", type=float, default=0.0, help="wait this many seconds before playing (discovery)")
+    parser.add_argument("--delay", "-d", type=float, default=0.0,
+                        help="wait this many seconds before playing (discovery)")
     parser.add_argument(
         "--wait-for-subscribers", type=float, default=None, metavar="TIMEOUT_S",
         help="before playing, wait up to TIMEOUT_S for every topic to have a matched subscriber",
     )
-    parser.add_argument("--remap", "-m", action="append", default=[], metavar="FROM:=TO", help="publish topic FROM on TO")
+    parser.add_argument("--remap", "-m", action="append", default=[], metavar="FROM:=TO",
+                        help="publish topic FROM on TO")
     return parser
 
 
 def options_from_args(args: argparse.Namespace):
     """Validated PlaybackOptions from parsed arguments (raises PlaybackArgumentError)."""
-    from ltl_locomotion.bag.playback_schedule import PlaybackOptions, check_options, parse_remap
 
     remaps = dict(parse_remap(value) for value in args.remap)
     options = PlaybackOptions(
@@ -77,14 +93,8 @@ ACKNOWLEDGE_TIMEOUT_S = 5.0
 
 def main(argv: Optional[List[str]] = None) -> int:
     """Entry point of ltl_replay; returns the exit code (2 on bad input)."""
-    from ltl_locomotion.bag.playback_schedule import check_topics_exist, select_messages, topic_selected
-    from ltl_locomotion.bag.reader import check_bag_path, iter_raw_messages, read_topics
-
-    from ltl_locomotion.bag.command_line import split_ros_args
 
     argv = list(sys.argv[1:] if argv is None else argv)
-    import rclpy
-    from rclpy.signals import SignalHandlerOptions
 
     tool_argv, ros_argv = split_ros_args(argv)
     args = build_parser().parse_args(tool_argv)
@@ -99,9 +109,6 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     selected_topics = {name: info for name, info in topics.items() if topic_selected(name, options)}
 
-    from ltl_locomotion.bag.keyboard import TerminalKeyboard
-    from ltl_locomotion.bag.replay_node import ReplayNode
-
     stop_requested = []
     rclpy.init(args=["ltl_replay", *ros_argv], signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, lambda signum, _frame: stop_requested.append(signum))
@@ -113,7 +120,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         rclpy.try_shutdown()
         return 2
     logger = node.get_logger()
-    logger.info(f"playing {len(messages)} messages on {len(selected_topics)} topics from '{args.bag}' at rate {options.rate:g}")
+    logger.info(f"playing {len(messages)} messages on {len(selected_topics)} topics from '{args.bag}' at rate "
+                f"{options.rate:g}")
     try:
         with TerminalKeyboard() as keyboard:
             if keyboard.active:
@@ -129,7 +137,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             # message of a bag missing at the subscriber): wait until every reader acknowledged.
             unacknowledged = node.wait_for_acknowledgements(timeout_s=ACKNOWLEDGE_TIMEOUT_S)
             if unacknowledged:
-                logger.warning(f"not acknowledged by every subscriber within {ACKNOWLEDGE_TIMEOUT_S:g} s: {', '.join(unacknowledged)}")
+                logger.warning(f"not acknowledged by every subscriber within {ACKNOWLEDGE_TIMEOUT_S:g} s: "
+                               f"{', '.join(unacknowledged)}")
     finally:
         logger.info(f"published {node.published_count} messages")
         node.destroy_node()

@@ -17,7 +17,12 @@ from rosgraph_msgs.msg import Clock
 from ltl_locomotion.bag.graph_subscriber_node import message_class
 from ltl_locomotion.bag.keyboard import PAUSE_TOGGLE, PLAY_NEXT, TerminalKeyboard
 from ltl_locomotion.bag.playback_schedule import PlaybackClock, PlaybackOptions, remapped
-from ltl_locomotion.bag.qos_profiles import INFINITE_DURATION_NS, QosProfile, parse_offered_qos_profiles, playback_profile
+from ltl_locomotion.bag.qos_profiles import (
+    INFINITE_DURATION_NS,
+    QosProfile,
+    parse_offered_qos_profiles,
+    playback_profile,
+)
 from ltl_locomotion.bag.reader import BagTopic, RawBagMessage
 
 _POLICIES = {
@@ -40,7 +45,8 @@ def to_rclpy_qos(profile: QosProfile, recorded: List[QosProfile]) -> QoSProfile:
     10, so a reliable 1 kHz replay is not overwritten in the writer history.
     """
     depth = max([profile.depth] + [p.depth for p in recorded if p.history == "keep_last"])
-    history = HistoryPolicy.KEEP_ALL if recorded and all(p.history == "keep_all" for p in recorded) else HistoryPolicy.KEEP_LAST
+    keep_all = recorded and all(p.history == "keep_all" for p in recorded)
+    history = HistoryPolicy.KEEP_ALL if keep_all else HistoryPolicy.KEEP_LAST
     return QoSProfile(
         history=history,
         depth=depth,
@@ -69,7 +75,8 @@ class ReplayNode(Node):
             )
         self.clock_publisher = None
         if options.clock_hz is not None:
-            self.clock_publisher = self.create_publisher(Clock, "/clock", QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+            self.clock_publisher = self.create_publisher(Clock, "/clock", QoSProfile(depth=1,
+                                                                                     reliability=ReliabilityPolicy.RELIABLE))
         self.published_count = 0
 
     #: Extra wait after every publisher has matched [s]. DDS discovery is two-sided: our writer

@@ -9,7 +9,14 @@ import threading
 import time
 from pathlib import Path
 
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
 from ltl_locomotion.ros_domain import lease_free_domain
+from ltl_locomotion_msgs.msg import PlannerStatus
 
 REPOSITORY = Path(__file__).resolve().parents[2]
 TEST_WORLD = "test_small"
@@ -81,7 +88,8 @@ class LoggedProcess:
                 seen = len(self.lines)
                 remaining = deadline - time.monotonic()
                 if remaining <= 0 or (self.process.poll() is not None and not self._reader.is_alive()):
-                    raise AssertionError(f"no line matching {pattern!r} within {timeout_s} s; output:\n" + "\n".join(self.lines))
+                    raise AssertionError(f"no line matching {pattern!r} within {timeout_s} s; output:\n"
+                                         + "\n".join(self.lines))
                 self._condition.wait(min(remaining, 0.2))
 
     def wait(self, timeout_s: float) -> int:
@@ -129,14 +137,6 @@ class TaskClient:
     """In-process rclpy participant on ``domain_id``: publishes /task, records /planner/status."""
 
     def __init__(self, domain_id: int, status_depth: int = 100):
-        import rclpy
-        from rclpy.context import Context
-        from rclpy.executors import SingleThreadedExecutor
-        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-        from std_msgs.msg import String
-
-        from ltl_locomotion_msgs.msg import PlannerStatus
-
         self._String = String
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
@@ -145,7 +145,8 @@ class TaskClient:
         self._lock = threading.Lock()
         # Keep every status until the spin thread takes it (``status_depth`` is the writer's
         # transient-local depth this client asks to be given on joining).
-        status_qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=status_depth, reliability=ReliabilityPolicy.RELIABLE,
+        status_qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=status_depth,
+                                reliability=ReliabilityPolicy.RELIABLE,
                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.status_subscription = self.node.create_subscription(
             PlannerStatus, "/planner/status", self._on_status, status_qos
@@ -153,7 +154,8 @@ class TaskClient:
         # KEEP_ALL on both ends of /task: with KEEP_LAST 10, a burst of 100 tasks/s on a busy
         # machine overwrote tasks the planner had not acknowledged yet (12 of 1,000 lost).
         self.publisher = self.node.create_publisher(
-            String, "/task", QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1, reliability=ReliabilityPolicy.RELIABLE))
+            String, "/task", QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1,
+                                        reliability=ReliabilityPolicy.RELIABLE))
         self._executor = SingleThreadedExecutor(context=self.context)
         self._executor.add_node(self.node)
         self._thread = threading.Thread(target=self._executor.spin, daemon=True)
@@ -195,7 +197,6 @@ class TaskClient:
 
     def close(self) -> None:
         """Stop spinning and shut the context down."""
-        import rclpy
 
         self._executor.shutdown(timeout_sec=1.0)
         self.node.destroy_node()

@@ -8,7 +8,6 @@ import struct
 import subprocess
 import sys
 import time
-
 from pathlib import Path
 
 from rclpy.serialization import deserialize_message
@@ -29,7 +28,8 @@ from ltl_locomotion_msgs.msg import PlannerStatus
 rclpy.init()
 node = rclpy.create_node("foxglove_test_publisher")
 joints = node.create_publisher(JointState, "/joint_states", 10)
-status = node.create_publisher(PlannerStatus, "/planner/status", QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+status = node.create_publisher(PlannerStatus, "/planner/status", latched)
 status.publish(PlannerStatus(state="succeeded"))
 end = time.monotonic() + 20.0
 while time.monotonic() < end:
@@ -65,7 +65,10 @@ def _read_frame(sock):
 def _send_text(sock, text):
     payload = text.encode()
     mask = os.urandom(4)
-    header = bytes([0x81, 0x80 | len(payload)]) if len(payload) < 126 else bytes([0x81, 0x80 | 126]) + struct.pack(">H", len(payload))
+    if len(payload) < 126:
+        header = bytes([0x81, 0x80 | len(payload)])
+    else:
+        header = bytes([0x81, 0x80 | 126]) + struct.pack(">H", len(payload))
     sock.sendall(header + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(payload)))
 
 
@@ -87,7 +90,8 @@ def test_bridge_advertises_ros2msg_channels_and_streams_cdr():
     bridge = subprocess.Popen([PYTHON, "-m", "ltl_locomotion.bag.foxglove_bridge", "--port", "0",
                                "--ros-args", "-r", "__node:=foxglove_bridge"],
                               env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    publisher = subprocess.Popen([PYTHON, "-c", PUBLISHER], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    publisher = subprocess.Popen([PYTHON, "-c", PUBLISHER], env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         line = bridge.stdout.readline()
         assert line.startswith("foxglove_bridge: listening on ws://127.0.0.1:"), line
@@ -104,7 +108,8 @@ def test_bridge_advertises_ros2msg_channels_and_streams_cdr():
         joint_channel = channels["/joint_states"]
         assert (joint_channel["encoding"], joint_channel["schemaEncoding"]) == ("cdr", "ros2msg")
         assert "MSG: std_msgs/Header" in joint_channel["schema"]
-        _send_text(sock, json.dumps({"op": "subscribe", "subscriptions": [{"id": 7, "channelId": joint_channel["id"]}]}))
+        subscription = {"id": 7, "channelId": joint_channel["id"]}
+        _send_text(sock, json.dumps({"op": "subscribe", "subscriptions": [subscription]}))
         while True:
             opcode, data = _read_frame(sock)
             if opcode == 2 and data[0] == 0x01:  # messageData: op, subscription id, log time, payload
@@ -149,7 +154,8 @@ def test_a_client_that_subscribes_late_still_gets_the_latched_sample():
     bridge = subprocess.Popen([PYTHON, "-m", "ltl_locomotion.bag.foxglove_bridge", "--port", "0",
                                "--ros-args", "-r", "__node:=foxglove_bridge"],
                               env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    publisher = subprocess.Popen([PYTHON, "-c", PUBLISHER], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    publisher = subprocess.Popen([PYTHON, "-c", PUBLISHER], env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         line = bridge.stdout.readline()
         port = int(line.rsplit(":", 1)[1])

@@ -27,7 +27,8 @@ def test_joint_state_definition_lists_header_and_time_once_each():
 
 def test_type_hash_matches_rosidl_type_description():
     definition = load_message_definition("ltl_locomotion_msgs/msg/ControllerDiagnostics")
-    with open(os.path.join(SHARE, "ltl_locomotion_msgs", "msg", "ControllerDiagnostics.json"), encoding="utf-8") as handle:
+    with open(os.path.join(SHARE, "ltl_locomotion_msgs", "msg", "ControllerDiagnostics.json"),
+              encoding="utf-8") as handle:
         hashes = {entry["type_name"]: entry["hash_string"] for entry in json.load(handle)["type_hashes"]}
     assert definition.type_hash == hashes["ltl_locomotion_msgs/msg/ControllerDiagnostics"]
     assert definition.type_hash.startswith("RIHS01_")

@@ -19,7 +19,8 @@ SECOND_NS = 1_000_000_000
 def _messages():
     # 0..9 s on /a, and /b at 0.5 s steps, deliberately out of log-time order in the file.
     messages = [RawBagMessage("/a", "std_msgs/msg/String", k * SECOND_NS, 0, k, b"a") for k in range(10)]
-    messages += [RawBagMessage("/b", "std_msgs/msg/String", k * SECOND_NS + SECOND_NS // 2, 0, 10 + k, b"b") for k in range(10)]
+    messages += [RawBagMessage("/b", "std_msgs/msg/String", k * SECOND_NS + SECOND_NS // 2, 0, 10 + k,
+                               b"b") for k in range(10)]
     return messages
 
 

@@ -5,7 +5,6 @@ import os
 import pytest
 import yaml
 from geometry_msgs.msg import PointStamped
-from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, FootstepPlan, Footstep, PlannerStatus
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 from nav_msgs.msg import Odometry, Path
@@ -18,6 +17,7 @@ from ltl_locomotion.bag.bag_writer import BagWriter, BagWriterConfig
 from ltl_locomotion.bag.exceptions import BagFileError
 from ltl_locomotion.bag.qos_profiles import QosProfile
 from ltl_locomotion.bag.reader import iter_messages, iter_raw_messages, read_summary
+from ltl_locomotion_msgs.msg import ComTrajectory, ControllerDiagnostics, Footstep, FootstepPlan, PlannerStatus
 
 T0_NS = 1_700_000_000_000_000_000
 
@@ -31,7 +31,8 @@ def _messages():
         "/planner/status": ("ltl_locomotion_msgs/msg/PlannerStatus", PlannerStatus(state="succeeded", num_steps=7)),
         "/plan/footsteps": ("ltl_locomotion_msgs/msg/FootstepPlan", plan),
         "/plan/com_trajectory": ("ltl_locomotion_msgs/msg/ComTrajectory", ComTrajectory()),
-        "/controller/diagnostics": ("ltl_locomotion_msgs/msg/ControllerDiagnostics", ControllerDiagnostics(solver_status="solved")),
+        "/controller/diagnostics": ("ltl_locomotion_msgs/msg/ControllerDiagnostics",
+                                    ControllerDiagnostics(solver_status="solved")),
         "/plan/com_path": ("nav_msgs/msg/Path", Path()),
         "/sim/odom": ("nav_msgs/msg/Odometry", Odometry(child_frame_id="base")),
         "/sim/com": ("geometry_msgs/msg/PointStamped", PointStamped()),
@@ -46,7 +47,8 @@ def _write_bag(path, repeats=1, chunk_size_bytes=1024 * 1024, compression="zstd"
     for _ in range(repeats):
         for topic, (type_name, message) in _messages().items():
             if not writer.has_topic(topic):
-                writer.add_topic(topic, type_name, [QosProfile(durability="transient_local" if "status" in topic else "volatile")])
+                writer.add_topic(topic, type_name,
+                                 [QosProfile(durability="transient_local" if "status" in topic else "volatile")])
             writer.write(topic, serialize_message(message), time_ns, time_ns - 1000)
             time_ns += 1_000_000
     writer.finish()

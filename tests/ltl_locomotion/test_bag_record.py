@@ -15,7 +15,7 @@ from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 
 from ltl_locomotion.bag.qos_profiles import parse_offered_qos_profiles
-from ltl_locomotion.bag.reader import iter_messages, read_summary
+from ltl_locomotion.bag.reader import iter_messages, iter_raw_messages, read_summary
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import private_domain_id, ros_environment  # noqa: E402
@@ -45,11 +45,14 @@ status = node.create_publisher(PlannerStatus, "/planner/status", latched)
 status.publish(PlannerStatus(state="planning", task="F a"))
 joints = node.create_publisher(JointState, "/joint_states", reliable)
 periodic = {
-    "/controller/diagnostics": (node.create_publisher(ControllerDiagnostics, "/controller/diagnostics", reliable), lambda k: ControllerDiagnostics(solver_status="solved", qp_iterations=k)),
-    "/plan/footsteps": (node.create_publisher(FootstepPlan, "/plan/footsteps", reliable), lambda k: FootstepPlan(task="F a", footsteps=[Footstep()])),
+    "/controller/diagnostics": (node.create_publisher(ControllerDiagnostics, "/controller/diagnostics", reliable),
+                                lambda k: ControllerDiagnostics(solver_status="solved", qp_iterations=k)),
+    "/plan/footsteps": (node.create_publisher(FootstepPlan, "/plan/footsteps", reliable),
+                        lambda k: FootstepPlan(task="F a", footsteps=[Footstep()])),
     "/plan/com_path": (node.create_publisher(Path, "/plan/com_path", reliable), lambda k: Path()),
     "/sim/com": (node.create_publisher(PointStamped, "/sim/com", reliable), lambda k: PointStamped()),
-    "/viz/plan": (node.create_publisher(MarkerArray, "/viz/plan", reliable), lambda k: MarkerArray(markers=[Marker(id=k)])),
+    "/viz/plan": (node.create_publisher(MarkerArray, "/viz/plan", reliable),
+                  lambda k: MarkerArray(markers=[Marker(id=k)])),
 }
 pubs = [joints] + ([p for p, _ in periodic.values()] if wait_for == "all" else [])
 deadline = time.monotonic() + 20.0
@@ -161,7 +164,6 @@ def test_channels_carry_offered_qos_and_type_hash_and_bag_is_finalised(recorded_
 
 def test_log_time_is_receive_time_and_publish_time_the_source_stamp(recorded_bag):
     path, _, _ = recorded_bag
-    from ltl_locomotion.bag.reader import iter_raw_messages
 
     messages = list(iter_raw_messages(str(path), topics=["/joint_states"]))
     span_s = (messages[-1].log_time_ns - messages[0].log_time_ns) / 1e9

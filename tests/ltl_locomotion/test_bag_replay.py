@@ -9,15 +9,18 @@ import time
 from pathlib import Path
 
 import pytest
-from ltl_locomotion_msgs.msg import PlannerStatus
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
 from ltl_locomotion.bag.bag_writer import BagWriter
 from ltl_locomotion.bag.qos_profiles import QosProfile
 from ltl_locomotion.bag.replay import main as replay_main
+from ltl_locomotion_msgs.msg import PlannerStatus
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import pty
+import termios
+
 from graph_test_processes import private_domain_id, ros_environment  # noqa: E402
 
 PYTHON = sys.executable
@@ -61,7 +64,8 @@ def bag(tmp_path_factory):
     """A bag as the recorder writes it: 1 kHz /joint_states with a gap, and a latched status."""
     path = tmp_path_factory.mktemp("replay") / "input.mcap"
     writer = BagWriter(str(path))
-    writer.add_topic("/planner/status", "ltl_locomotion_msgs/msg/PlannerStatus", [QosProfile(durability="transient_local", depth=1)])
+    writer.add_topic("/planner/status", "ltl_locomotion_msgs/msg/PlannerStatus",
+                     [QosProfile(durability="transient_local", depth=1)])
     writer.add_topic("/joint_states", "sensor_msgs/msg/JointState", [QosProfile(depth=100)])
     writer.write("/planner/status", serialize_message(PlannerStatus(state="succeeded")), T0_NS, T0_NS)
     log_times, digests = [], []
@@ -104,7 +108,8 @@ def test_rate_two_plays_twice_as_fast(bag):
     env = _env(4)
     subscriber = subprocess.Popen([PYTHON, "-c", SUBSCRIBER, "/joint_states", str(N_MESSAGES), "30"],
                                   env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    replay = subprocess.run([PYTHON, "-m", "ltl_locomotion.bag.replay", str(path), "--rate", "2", "--topics", "/joint_states",
+    replay = subprocess.run([PYTHON, "-m", "ltl_locomotion.bag.replay", str(path), "--rate", "2", "--topics",
+                             "/joint_states",
                              "--wait-for-subscribers", "20"], env=env, capture_output=True, text=True, timeout=60)
     received = json.loads(subscriber.communicate(timeout=60)[0])
     assert replay.returncode == 0, replay.stderr
@@ -118,10 +123,13 @@ def test_rate_two_plays_twice_as_fast(bag):
     [
         (["{missing}"], "ltl_replay: error: bag '{missing}': no such file; give the path of an .mcap file"),
         (["{text}"], "ltl_replay: error: bag '{text}': is not an MCAP file"),
-        (["{bag}", "--exclude-topics", "(["], "ltl_replay: error: --exclude-topics '([': is not a valid regular expression"),
+        (["{bag}", "--exclude-topics", "(["],
+         "ltl_replay: error: --exclude-topics '([': is not a valid regular expression"),
         (["{bag}", "--remap", "/a/b"], "ltl_replay: error: --remap '/a/b': must be FROM:=TO with exactly one ':='"),
-        (["{bag}", "--topics", "/nope"], "ltl_replay: error: --topics '/nope': is not a topic of the bag; choose among /joint_states, /planner/status"),
-        (["{bag}", "--rate", "fast"], "ltl_replay: error: argument --rate/-r: invalid float value: 'fast'; see 'ltl_replay --help'"),
+        (["{bag}", "--topics", "/nope"],
+         "ltl_replay: error: --topics '/nope': is not a topic of the bag; choose among /joint_states, /planner/status"),
+        (["{bag}", "--rate", "fast"],
+         "ltl_replay: error: argument --rate/-r: invalid float value: 'fast'; see 'ltl_replay --help'"),
     ],
 )
 def test_bad_input_is_one_error_line_and_exit_2(bag, tmp_path, capsys, arguments, message):
@@ -139,9 +147,6 @@ def test_bad_input_is_one_error_line_and_exit_2(bag, tmp_path, capsys, arguments
 
 
 def test_keyboard_steps_and_resumes_from_a_terminal_and_restores_it(bag):
-    import pty
-    import termios
-
     path, _, digests = bag
     env = _env(6)
     master_fd, slave_fd = pty.openpty()

@@ -10,6 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
+from ltl_planner.task_solver import TaskSolver
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import REPOSITORY, TaskClient, launcher, private_domain_id  # noqa: E402
 
@@ -54,8 +56,6 @@ def test_an_unsatisfiable_or_walled_off_task_is_infeasible_quickly_with_its_reas
 
 
 def test_the_walls_are_the_reason_yellow_is_planned_and_red_is_without_them(enclosed_planner, tmp_path):
-    from ltl_planner.task_solver import TaskSolver
-
     _process, client = enclosed_planner
     sent = client.send("F yellow")
     _, status = client.wait_for_state("F yellow", FINAL, timeout_s=30, after_s=sent)

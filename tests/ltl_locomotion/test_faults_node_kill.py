@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+from ltl_locomotion.bag.reader import iter_messages, read_summary
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import TEST_WORLD, launcher, private_domain_id  # noqa: E402
 
@@ -25,8 +27,6 @@ RUNNING_BEFORE_KILL_S = 1.0
 
 @pytest.mark.parametrize("victim", NODES)
 def test_sigkill_of_a_node_during_a_recorded_run_is_named_and_the_bag_stays_readable(tmp_path, victim):
-    from ltl_locomotion.bag.reader import iter_messages, read_summary
-
     bag = tmp_path / "run.mcap"
     process = launcher(["--env", TEST_WORLD, "--task", TASK, "--record", str(bag), "--timeout", "30"],
                        private_domain_id(70 + NODES.index(victim)))

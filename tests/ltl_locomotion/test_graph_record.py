@@ -9,6 +9,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from mcap.reader import make_reader
+from mcap.writer import Writer
+from mcap_ros2.decoder import DecoderFactory
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import REPOSITORY, TEST_WORLD, launcher, private_domain_id, ros_environment  # noqa: E402
@@ -58,12 +61,11 @@ class _Decoded:
 
 def _messages(bag: Path):
     """Every message of the bag, decoded by mcap_ros2 from the schemas in the bag (no ROS needed)."""
-    from mcap.reader import make_reader
-    from mcap_ros2.decoder import DecoderFactory
 
     with bag.open("rb") as stream:
         reader = make_reader(stream, decoder_factories=[DecoderFactory()])
-        return [_Decoded(schema, channel, decoded) for schema, channel, _message, decoded in reader.iter_decoded_messages()]
+        return [_Decoded(schema, channel, decoded)
+                for schema, channel, _message, decoded in reader.iter_decoded_messages()]
 
 
 def test_until_done_ends_with_a_one_line_summary(recorded_run):
@@ -136,7 +138,8 @@ def test_ltl_report_summarises_the_bag_without_a_graph(recorded_run, tmp_path):
 
 def test_ltl_report_takes_the_environment_from_the_bag_when_no_env_is_given(recorded_run, tmp_path):
     _code, _text, bag = recorded_run
-    environments = [message.ros_msg.data for message in _messages(bag) if message.channel.topic == "/planner/environment"]
+    environments = [message.ros_msg.data for message in _messages(bag)
+                    if message.channel.topic == "/planner/environment"]
     assert len(environments) == 1
     assert json.loads(environments[0]) == {
         "name": TEST_WORLD, "path": str(REPOSITORY / "config/environments" / f"{TEST_WORLD}.yaml")}
@@ -159,7 +162,6 @@ def test_ltl_report_takes_the_environment_from_the_bag_when_no_env_is_given(reco
 
 def test_ltl_report_names_a_bag_without_a_run(tmp_path):
     empty = tmp_path / "empty.mcap"
-    from mcap.writer import Writer
 
     with empty.open("wb") as stream:
         writer = Writer(stream)

@@ -73,7 +73,8 @@ def test_unknown_node_in_nodes_is_named(node_list):
 def test_a_controller_that_stops_answering_ends_the_run_as_a_named_failure():
     # 20 held ticks of 20 ms: the simulator gives up after 0.4 s of silence instead of hanging.
     process = launcher(
-        ["--env", TEST_WORLD, "--task", "F red & F G yellow & G !obs", "--nodes", "planner_node,sim_node,controller_node",
+        ["--env", TEST_WORLD, "--task", "F red & F G yellow & G !obs", "--nodes",
+         "planner_node,sim_node,controller_node",
          "--param", "sim_node.command_timeout_s:=0.02", "--param", "sim_node.max_consecutive_missed_commands:=20"],
         private_domain_id(5),
     )

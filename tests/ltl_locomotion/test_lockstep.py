@@ -2,7 +2,7 @@
 
 import pytest
 
-from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor
+from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor, RealTimePacer
 
 
 def test_only_the_command_stamped_with_the_current_tick_answers_it():
@@ -40,8 +40,6 @@ def test_real_time_factor_is_simulated_over_wall_time():
 
 
 def test_the_real_time_pacer_waits_until_a_tick_is_due_and_never_when_late():
-    from ltl_locomotion.lockstep import RealTimePacer
-
     pacer = RealTimePacer(time_step_s=0.001, first_tick=100, first_wall_s=50.0)
     assert pacer.wait_s(100, 50.0) == 0.0
     # Tick 150 is due 50 ms of wall time after tick 100.

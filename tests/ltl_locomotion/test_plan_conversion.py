@@ -8,19 +8,23 @@ import numpy as np
 import pytest
 from builtin_interfaces.msg import Time
 
+from ltl_planner import messages
+from ltl_planner.environment.environment import Environment
+from ltl_planner.environment.parts import StartPose
+from ltl_planner.plan_outcome import with_first_foot
+from ltl_planner.task_solver import TaskSolver
 from qp_controller.gait.conversion import (
     LEFT,
     RIGHT,
+    ROBOT_PACED,
     ConversionSettings,
     PlanConversionError,
+    first_plan_from_messages,
     initial_stance_position,
     replacement_plan_from_messages,
     start_contact_xy,
 )
-from ltl_planner import messages
-from ltl_planner.environment.environment import StartPose
-from ltl_planner.plan_outcome import with_first_foot
-from ltl_planner.task_solver import TaskSolver
+from qp_controller.gait.robot_paced import INITIAL_DOUBLE_SUPPORT_S
 
 WORLD = Path(__file__).resolve().parents[2] / "config" / "environments" / "test_small.yaml"
 TASK = "F G yellow & G !obs"
@@ -92,10 +96,6 @@ def test_a_foot_value_that_is_neither_left_nor_right_is_named(boundary_plan):
 
 
 def test_a_robot_paced_walk_is_replaced_by_the_same_robot_paced_conversion(boundary_plan):
-    from ltl_planner.environment.environment import Environment
-    from qp_controller.gait.conversion import ROBOT_PACED, first_plan_from_messages
-    from qp_controller.gait.robot_paced import INITIAL_DOUBLE_SUPPORT_S
-
     footsteps, com = boundary_plan
     height = Environment.from_yaml(WORLD).terrain.height_scalar
     plan = replacement_plan_from_messages(footsteps, com, OTHER_FOOT, terrain_height_m=height, gait=ROBOT_PACED)

@@ -6,6 +6,8 @@ import pytest
 from builtin_interfaces.msg import Time
 
 from ltl_locomotion.config_paths import resolve_environment
+from ltl_planner import messages
+from ltl_planner.task_solver import TaskSolver
 from qp_controller.gait.conversion import (
     AS_PLANNED,
     GAITS,
@@ -16,8 +18,6 @@ from qp_controller.gait.conversion import (
     standing_com_in_world,
     walking_plan_from_messages,
 )
-from ltl_planner import messages
-from ltl_planner.task_solver import TaskSolver
 
 PHI1 = "((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs"
 STAMP = Time(sec=1, nanosec=0)

@@ -7,6 +7,9 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import random
+import time
+
 from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id, send_task  # noqa: E402
 
 PLANNER_READY = r"\[planner_node-\d+\] .*waiting for tasks on /task"
@@ -102,9 +105,6 @@ def test_a_new_task_preempts_a_running_search_and_the_node_stays_responsive(plan
 
 
 def test_a_burst_of_tasks_gets_exactly_one_final_status_each(planner_graph):
-    import random
-    import time
-
     _process, client, _domain_id = planner_graph
     rng = random.Random(3)
     shapes = ["F red & (G !obs", "&& red", "F purple", "(" * 2000 + "red", "X", "F red & F G yellow & G !obs",

@@ -8,11 +8,11 @@ import pytest
 from builtin_interfaces.msg import Time
 from visualization_msgs.msg import Marker
 
-from qp_controller.gait.conversion import ConversionSettings, PlanConversionError, walking_plan_from_messages
 from ltl_planner import messages
 from ltl_planner.environment_markers import environment_markers, load_environment
 from ltl_planner.plan_outcome import REJECTED, PlanOutcome
 from ltl_planner.task_solver import TaskSolver
+from qp_controller.gait.conversion import ConversionSettings, PlanConversionError, walking_plan_from_messages
 
 WORLD = Path(__file__).resolve().parents[2] / "config" / "environments" / "test_small.yaml"
 TASK = "F red & F G yellow & G !obs"

@@ -17,6 +17,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from ltl_locomotion.bag.reader import iter_messages
+from ltl_locomotion_msgs.msg import StepBoundary
+from qp_controller.controller_node import observation_from_messages
+from qp_controller.gait.conversion import ConversionSettings, initial_stance_position
+from qp_controller.model_terms import compute_model_terms, state_from_observation
+from qp_controller.robot_model import load_robot_model
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
@@ -48,10 +56,6 @@ class _Boundaries:
     """Records /controller/step_boundary on the TaskClient's node."""
 
     def __init__(self, client: TaskClient):
-        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-
-        from ltl_locomotion_msgs.msg import StepBoundary
-
         self.messages = []
         self._lock = threading.Lock()
         qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -115,8 +119,6 @@ def preempted_run(tmp_path_factory):
 
 
 def _read(bag: Path) -> dict:
-    from ltl_locomotion.bag.reader import iter_messages
-
     topics = ["/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/controller/step_boundary",
               "/controller/diagnostics", "/sim/diagnostics", "/joint_states", "/sim/odom", "/sim/com",
               "/sim/contacts/left_foot", "/sim/contacts/right_foot"]
@@ -128,9 +130,6 @@ def _read(bag: Path) -> dict:
 
 def _feet_at(messages: dict, stamp_s: float) -> dict:
     """Foot sphere centres [m] by forward kinematics of the measured joints and base at ``stamp_s``."""
-    from qp_controller.controller_node import observation_from_messages
-    from qp_controller.model_terms import compute_model_terms, state_from_observation
-    from qp_controller.robot_model import load_robot_model
 
     def at(topic):
         found = [m for m in messages[topic] if abs(_stamp_s(m.header) - stamp_s) < 5e-4]
@@ -152,7 +151,6 @@ def _feet_at(messages: dict, stamp_s: float) -> dict:
 
 def _feet_of_plan_y(footstep_plan) -> list:
     """y [m] of the feet the conversion places for every footstep of ``footstep_plan``."""
-    from qp_controller.gait.conversion import ConversionSettings
 
     half_width_m = 0.5 * ConversionSettings().step_width_m
     return [f.position.y + (half_width_m if f.foot == 0 else -half_width_m) * np.cos(f.heading_rad)
@@ -161,14 +159,13 @@ def _feet_of_plan_y(footstep_plan) -> list:
 
 @pytest.mark.timeout(900)
 def test_task_2_mid_walk_is_walked_from_the_next_step_boundary_without_a_fall(preempted_run):
-    from qp_controller.gait.conversion import initial_stance_position
-
     text, bag, switch_line = preempted_run
     messages = _read(bag)
 
     # ---- planner: each task planned once and succeeded; task 2 from a step boundary of the walk.
     statuses = [(m.task, m.state) for m in messages["/planner/status"]]
-    assert statuses == [(TASK_1, "planning"), (TASK_1, "succeeded"), (TASK_2, "planning"), (TASK_2, "succeeded")], statuses
+    assert statuses == [(TASK_1, "planning"), (TASK_1, "succeeded"), (TASK_2, "planning"), (TASK_2,
+                                                                                            "succeeded")], statuses
     status_2 = [m for m in messages["/planner/status"] if m.task == TASK_2]
     assert "from step boundary" in status_2[0].detail and "from step boundary" in status_2[1].detail, status_2[1].detail
     plans = {m.task: m for m in messages["/plan/footsteps"]}
@@ -204,7 +201,8 @@ def test_task_2_mid_walk_is_walked_from_the_next_step_boundary_without_a_fall(pr
     wrenches = {m.header.stamp.sec * 1000 + m.header.stamp.nanosec // 1_000_000: m.wrench.force.z
                 for m in messages[f"/sim/contacts/{foot}"]}
     touchdown_ms = round(touchdown_s * 1000)
-    assert wrenches[touchdown_ms] > 1e-6 and wrenches[touchdown_ms - 50] <= 1e-6, (wrenches[touchdown_ms], wrenches[touchdown_ms - 50])
+    assert wrenches[touchdown_ms] > 1e-6 and wrenches[touchdown_ms - 50] <= 1e-6, (wrenches[touchdown_ms],
+                                                                                   wrenches[touchdown_ms - 50])
 
     # ---- where the robot was: the new plan's initial footholds against the measured feet.
     feet = _feet_at(messages, touchdown_s)

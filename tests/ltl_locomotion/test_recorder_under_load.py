@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from ltl_locomotion.bag.reader import iter_messages
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import TEST_WORLD, launcher, private_domain_id  # noqa: E402
 
@@ -48,8 +50,6 @@ def loaded_run(tmp_path_factory):
 
 @pytest.mark.timeout(900)
 def test_every_tick_of_every_1khz_topic_is_in_the_bag_under_load(loaded_run):
-    from ltl_locomotion.bag.reader import iter_messages
-
     text, bag = loaded_run
     ticks = {topic: [] for topic in SIM_TOPICS + CONTROLLER_TOPICS}
     missed = 0

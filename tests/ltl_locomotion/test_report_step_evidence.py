@@ -6,7 +6,6 @@ import json
 import numpy as np
 import pytest
 from geometry_msgs.msg import PointStamped
-from ltl_locomotion_msgs.msg import ControllerDiagnostics, Footstep, FootstepPlan, PlannerStatus, SimDiagnostics
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Header, String
 
@@ -14,6 +13,7 @@ from ltl_locomotion import report
 from ltl_locomotion.bag.bag_writer import BagWriter, BagWriterConfig
 from ltl_locomotion.bag.qos_profiles import QosProfile
 from ltl_locomotion.config_paths import resolve_environment
+from ltl_locomotion_msgs.msg import ControllerDiagnostics, Footstep, FootstepPlan, PlannerStatus, SimDiagnostics
 from ltl_planner.environment.environment import Environment
 from qp_controller.step_report import StepEvidence, TouchdownRecord, terrain_geometry_from_environment
 from qp_controller.step_report_node import step_report_message
@@ -59,9 +59,11 @@ def _write_run(path):
     for k in range(20):
         time_s = 0.1 * k
         messages.append((time_s, "/sim/com", "geometry_msgs/msg/PointStamped",
-                         PointStamped(header=_header(time_s), point=PointStamped().point.__class__(x=0.5 + 0.05 * k, y=1.5, z=0.65))))
+                         PointStamped(header=_header(time_s), point=PointStamped().point.__class__(x=0.5 + 0.05 * k,
+                                                                                                   y=1.5, z=0.65))))
         messages.append((time_s, "/controller/diagnostics", "ltl_locomotion_msgs/msg/ControllerDiagnostics",
-                         ControllerDiagnostics(header=_header(time_s), solver_status="solved", phase="single_support_left",
+                         ControllerDiagnostics(header=_header(time_s), solver_status="solved",
+                                               phase="single_support_left",
                                                step_index=2 + k // 4)))
         # Closest leg distance of the 0.1 s before each report: 60 mm, 40 mm around the second step, 25 mm last.
         distance = {12: 0.04, 13: 0.045, 19: 0.025}.get(k, 0.06)

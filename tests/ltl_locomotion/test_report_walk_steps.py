@@ -1,6 +1,8 @@
 """ltl_walk --json on stairs4 (real PyBullet, DIRECT): one step report per touchdown with the
 stairs' edges, the swings over the risers and the legs' distance to the treads."""
 
+import contextlib
+import io
 import json
 import math
 
@@ -11,9 +13,6 @@ from ltl_locomotion.walk import main
 
 @pytest.fixture(scope="module")
 def stairs4_json():
-    import contextlib
-    import io
-
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         code = main(["stairs4", "--json"])

@@ -50,7 +50,8 @@ def test_ltl_launch_refuses_a_domain_another_graph_holds_and_names_a_free_one():
     finally:
         lease.release()
     assert result.returncode == 2, result.stderr
-    assert f"ltl_launch: ROS domain {lease.domain_id} is in use by another ltl_launch graph on this machine" in result.stderr
+    in_use = f"ltl_launch: ROS domain {lease.domain_id} is in use by another ltl_launch graph on this machine"
+    assert in_use in result.stderr
     assert "fix: --domain-id " in result.stderr and "--allow-shared-domain" in result.stderr
     assert "Traceback" not in result.stderr
 

@@ -1,6 +1,13 @@
 """Closed-loop walking in real PyBullet (DIRECT) with the real QP controller (issue 5 (a), (b))."""
 
-from ltl_locomotion.walk import flat_scenario, run_scenario, stairs_scenario
+import argparse
+
+import numpy as np
+import pytest
+
+from ltl_locomotion.walk import build_scenario, flat_scenario, main, parse_scenario_name, run_scenario, stairs_scenario
+from qp_controller.gait.robot_paced import _com_rising_with_steps, _flat_at
+from qp_controller.plan import Footstep
 
 
 def test_flat10_walks_ten_steps_without_falling():
@@ -21,11 +28,6 @@ def test_stairs4_climbs_all_four_stairs_without_falling():
 
 
 def test_env1_paced_footholds_stand_flat_and_the_com_rises_with_the_stair():
-    import numpy as np
-
-    from qp_controller.gait.robot_paced import _com_rising_with_steps, _flat_at
-    from qp_controller.plan import Footstep
-
     # A 0.15 m tread for x >= 1.0.
     def height(x, y):
         return 0.15 if x >= 1.0 else 0.0
@@ -45,12 +47,6 @@ def test_env1_paced_footholds_stand_flat_and_the_com_rises_with_the_stair():
 
 
 def test_ltl_walk_takes_env_task_names_checked_against_the_config():
-    import argparse
-
-    import pytest
-
-    from ltl_locomotion.walk import main, parse_scenario_name
-
     assert parse_scenario_name("flat10") == "flat10" and parse_scenario_name("env1") == "env1"
     assert parse_scenario_name("env3:phi1") == ("env3", "phi1")
     with pytest.raises(argparse.ArgumentTypeError, match=r"environment 'env9' is not in config/environments"):
@@ -64,8 +60,6 @@ def test_ltl_walk_takes_env_task_names_checked_against_the_config():
 
 
 def test_env3_phi1_scenario_walks_the_foothold_model_plan():
-    from ltl_locomotion.walk import build_scenario
-
     scenario = build_scenario("env3:phi1")
     assert scenario.name == "env3:phi1"
     # Robot-paced: ~2 robot steps per planner step, every foot admissible for the walk's model.

@@ -25,8 +25,10 @@ def test_tasks_are_env_task_pairs_checked_against_the_config():
 
 def _run(**changes) -> BenchRun:
     values = dict(environment="env1", task="phi1", run=1, outcome="FELL (x)", exit_code=1, plan_status="succeeded",
-                  steps_walked=84, robot_steps_planned=108, planner_steps=55, fell=True, fall_detail="x", verdict="pending", sim_time_s=34.2,
-                  wall_time_s=180.0, safe_command_ticks=3, safe_command_ticks_total=40, missed_commands=0, min_leg_terrain_distance_m=-0.002,
+                  steps_walked=84, robot_steps_planned=108, planner_steps=55, fell=True, fall_detail="x",
+                  verdict="pending", sim_time_s=34.2,
+                  wall_time_s=180.0, safe_command_ticks=3, safe_command_ticks_total=40, missed_commands=0,
+                  min_leg_terrain_distance_m=-0.002,
                   closest_leg_link="left_shank", min_swing_clearance_m=0.006, min_landed_edge_distance_m=0.05,
                   max_dcm_error_m=0.96, bag="b.mcap", log="b.log")
     values.update(changes)
