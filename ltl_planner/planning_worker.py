@@ -365,7 +365,6 @@ class PlanningWorker:
 
 def _die_with_parent(parent_pid: int) -> None:
     # Mid-search we do not read stdin, so EOF alone would let a worker outlive a SIGKILLed node.
-
     try:
         ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):

@@ -10,6 +10,7 @@ with the suite beside two CPU hogs); the measured figures are in docs/faults.md.
 """
 
 import collections
+import re
 import sys
 import threading
 import time
@@ -19,8 +20,6 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ltl_locomotion"))
-import re
-
 from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
 from hostile_tasks import EXPECTED, hostile_tasks  # noqa: E402
 
@@ -213,7 +212,6 @@ def test_the_thousand_sent_as_a_burst_each_get_exactly_one_final_status(planner_
           f"{burst_latencies_s[len(burst_latencies_s) // 2] * 1e3:.1f} ms, max {burst_latencies_s[-1] * 1e3:.1f} ms "
           f"over {len(burst_latencies_s)} tasks")
     # Exactly one final per task, counted per text (over-long texts share their shown prefix).
-
     job_ids = [int(n) for n in re.findall(r"task (\d+) (?:planning|rejected)", process.text())]
     print(f"planner saw {len(set(job_ids))} tasks (last job id {max(job_ids, default=0)})")
     expected = collections.Counter(shown)

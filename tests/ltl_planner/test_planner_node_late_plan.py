@@ -12,13 +12,13 @@ import time
 from pathlib import Path
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ltl_locomotion"))
-from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
 from ltl_locomotion_msgs.msg import FootstepPlan, StepBoundary
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ltl_locomotion"))
+from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
 
 TASK = "F red & F G yellow & G !obs"
 PLANNER_READY = r"\[planner_node-\d+\] .*waiting for tasks on /task"
