@@ -1,6 +1,7 @@
-# ltl_locomotion — everything a newcomer needs is behind three targets:
+# ltl_locomotion — everything a newcomer needs is behind these targets:
 #   make run    set up on first use, then run the default closed-loop demo (headless) and report it
-#   make test   set up on first use, then run the test suite
+#   make test   set up on first use, then lint (make lint) and run the test suite
+#   make lint   ruff over the tree and the import-linter layer contracts (pyproject.toml)
 #   make setup  create .venv, install the pinned wheels, build msg_defs/, install this package
 # Each setup step leaves a stamp in .venv/.stamps only when it succeeded, so a second `make setup`
 # with nothing changed does no work, and an interrupted one resumes at the step that failed.
@@ -21,7 +22,7 @@ MSG_SOURCES := $(wildcard msg_defs/msg/*.msg) msg_defs/CMakeLists.txt msg_defs/p
 PHI1 := ((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs
 RUN_BAG := runs/$(shell date -u +%Y%m%dT%H%M%SZ).mcap
 
-.PHONY: setup run test bench clean distclean
+.PHONY: setup run test lint bench clean distclean
 
 setup: $(STAMPS)/package
 
@@ -64,8 +65,13 @@ run: setup
 	$(VENV)/bin/ltl_report $(RUN_BAG) --out $(RUN_BAG:.mcap=)-report || status=$$?; \
 	exit $$status
 
-test: setup
+test: setup lint
 	$(PY) -m pytest
+
+# A finding fails the target, and so `make test` (docs/architecture.md: the layers and their contracts).
+lint: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/lint-imports
 
 bench: setup
 	$(PY) -m ltl_planner.automaton.bench

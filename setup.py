@@ -7,7 +7,6 @@ Installed two ways, from the same file:
 """
 
 import os
-from glob import glob
 
 from setuptools import Extension, find_packages, setup
 
