@@ -43,11 +43,19 @@ Rules of a robot step (consecutive robot contacts A -> B, feet alternating):
                    side of the stance foot at A (checked for both foot assignments).
     swing_obstacle the straight path of the swing foot, from its previous foothold (two contacts
                    back) to its new one, stays obstacle_clearance_m from every obstacle box.
+    leg_obstacle   the top-view sweep of the swinging leg stays leg_clearance_m from every obstacle
+                   box: at lift-off and at touchdown the leg is the segment from leg_behind_m behind
+                   its foot (thigh, hip) to leg_ahead_m in front of it (the knee) along the contact's
+                   heading, and the sweep is the quadrilateral between the two (leg_sweep_check).
+                   During a turn this is not the straight foot path; every stance leg is one of the
+                   sweep's ends, so it is checked too.
 
 Robot contacts of one planner step p_k -> p_k+1 (step_contacts; qp_controller.gait.robot_paced walks
 them): on one level the midpoint (position and heading interpolated at 0.5, as the conversion
 computes them) and p_k+1; a step that changes level is one robot step to p_k+1 (no contact on
-the riser). Which foot stands on which contact depends on the conversion's history, so the
+the riser), or, when it rises or drops at least step_to_rise_m, it is walked step-to: p_k again
+where the feet do not stand together there yet, then p_k+1 twice (one foot steps up or down, the
+other joins it), so no swing is longer than the planner step. Which foot stands on which contact depends on the conversion's history, so the
 planner checks both feet at every contact and both assignments of every step.
 
 Why these numbers (docs/planner.md, ../shared/walking-diagnosis.md): the URDF's foot is a 1 cm
@@ -71,7 +79,8 @@ HEIGHT_TOLERANCE_M = 1e-6
 MAX_FOOT_SLOPE = 0.5
 LEFT, RIGHT = 1, -1
 SIDE_OF_FOOT = {"left_foot": LEFT, "right_foot": RIGHT, "left": LEFT, "right": RIGHT}
-RULES = ("world_edge", "obstacle", "off_level", "level_edge", "edge_distance", "crossed", "swing_obstacle")
+RULES = ("world_edge", "obstacle", "off_level", "level_edge", "edge_distance", "crossed", "swing_obstacle",
+         "leg_obstacle")
 # Bucket size of the terrain-cell index [m] (a speed-up only: every bucket lists all cells that
 # any rule can reach from a foot inside it, so the answer is that of a scan over all cells).
 _BUCKET_M = 0.25
@@ -90,6 +99,12 @@ class FootholdModel:
         step_down_per_drop: growth of that distance per metre of height difference [m/m].
         lateral_separation_min_m: landing foot on its own side of the stance foot by at least this [m].
         obstacle_clearance_m: foot centre and swing path to any obstacle box, for foot and shank [m].
+        leg_ahead_m: top view, how far in front of its foot (along the contact's heading) a leg
+            reaches: the knee [m].
+        leg_behind_m: top view, how far behind its foot a leg reaches: thigh and hip [m].
+        leg_clearance_m: the legs' top-view sweep to any obstacle box (rule leg_obstacle) [m].
+        step_to_rise_m: a level change at least this high is walked step-to (step_contacts) [m];
+            1.0 (above max_step_rise_m): none, every level change is one robot step.
     """
 
     step_width_m: float = 0.2
@@ -99,6 +114,10 @@ class FootholdModel:
     step_down_per_drop: float = 0.5
     lateral_separation_min_m: float = 0.08
     obstacle_clearance_m: float = 0.12
+    leg_ahead_m: float = 0.40
+    leg_behind_m: float = 0.15
+    leg_clearance_m: float = 0.05
+    step_to_rise_m: float = 1.0
 
     @property
     def half_width_m(self) -> float:
@@ -128,6 +147,10 @@ FOOTHOLD_FIELD_RULES = {
     "step_down_per_drop": ("a number in [0, 3] (metres per metre of height difference)", 0.0, 3.0, "e.g. 0.5"),
     "lateral_separation_min_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.08"),
     "obstacle_clearance_m": ("a number of metres in [0, 1]", 0.0, 1.0, "e.g. 0.12"),
+    "leg_ahead_m": ("a number of metres in [0, 1]", 0.0, 1.0, "the knee stands about 0.2-0.45 m ahead of the foot"),
+    "leg_behind_m": ("a number of metres in [0, 1]", 0.0, 1.0, "the hip stands up to 0.15-0.3 m behind a landing foot"),
+    "leg_clearance_m": ("a number of metres in [0, 1]", 0.0, 1.0, "e.g. 0.05 (shank radius 0.02 + tracking)"),
+    "step_to_rise_m": ("a number of metres in [0, 1]", 0.0, 1.0, "0.1 walks the 0.15 m stairs step-to, 1.0 none"),
 }
 
 
@@ -529,30 +552,130 @@ def swing_path_check(env, start_in_world_xy, end_in_world_xy, model: FootholdMod
     return OK
 
 
+def _leg_sweep(fx0, fy0, sn0, cs0, fx1, fy1, sn1, cs1, ahead, behind) -> tuple:
+    """The quadrilateral (b0, a0, a1, b1) a leg sweeps in top view while its foot swings from
+    (fx0, fy0) (heading sin sn0, cos cs0) to (fx1, fy1): at each end the leg is the segment from
+    ``behind`` m behind its foot (thigh and hip) to ``ahead`` m in front of it (the knee)."""
+    return (fx0 - behind * cs0, fy0 - behind * sn0, fx0 + ahead * cs0, fy0 + ahead * sn0,
+            fx1 + ahead * cs1, fy1 + ahead * sn1, fx1 - behind * cs1, fy1 - behind * sn1)
+
+
+def _quad_bounds(q) -> tuple:
+    lo_x = hi_x = q[0]
+    lo_y = hi_y = q[1]
+    for k in (2, 4, 6):
+        if q[k] < lo_x:
+            lo_x = q[k]
+        if q[k] > hi_x:
+            hi_x = q[k]
+        if q[k + 1] < lo_y:
+            lo_y = q[k + 1]
+        if q[k + 1] > hi_y:
+            hi_y = q[k + 1]
+    return lo_x, lo_y, hi_x, hi_y
+
+
+def _point_in_quad(px, py, q) -> bool:
+    # Even-odd crossing test over the edges (v3 v0), (v0 v1), (v1 v2), (v2 v3).
+    inside = False
+    jx, jy = q[6], q[7]
+    for k in (0, 2, 4, 6):
+        ix, iy = q[k], q[k + 1]
+        if (iy > py) != (jy > py) and px < (jx - ix) * (py - iy) / (jy - iy) + ix:
+            inside = not inside
+        jx, jy = ix, iy
+    return inside
+
+
+def quad_box_distance(q, x0, y0, x1, y1) -> float:
+    """Distance [m] from the quadrilateral ``q`` (x0 y0 .. x3 y3, a leg sweep) to a closed axis box
+    (0 when they meet): its four edges, or 0 when the box lies inside it."""
+    if _point_in_quad(x0, y0, q):
+        return 0.0
+    d = segment_box_distance(q[6], q[7], q[0], q[1], x0, y0, x1, y1)
+    for k in (0, 2, 4):
+        e = segment_box_distance(q[k], q[k + 1], q[k + 2], q[k + 3], x0, y0, x1, y1)
+        if e < d:
+            d = e
+    return d
+
+
+def leg_sweep_check(env, lift_off: Contact, touchdown: Contact, side,
+                    model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
+    """Rule leg_obstacle: the top-view sweep of the ``side`` leg swinging from its foot at robot
+    contact ``lift_off`` to its foot at ``touchdown`` (_leg_sweep: leg_behind_m behind to
+    leg_ahead_m in front of the foot along each contact's heading) keeps leg_clearance_m from
+    every obstacle box. During a turn this is not the straight foot path: the knee in front of
+    the foot swings with the heading."""
+    fm = foothold_map(env, model)
+    s = _side(side)
+    half = model.half_width_m
+    a, b = Contact(*lift_off), Contact(*touchdown)
+    fa, fb = _foot(a, s, half), _foot(b, s, half)
+    quad = _leg_sweep(fa[0], fa[1], math.sin(a.heading), math.cos(a.heading), fb[0], fb[1], math.sin(b.heading),
+                      math.cos(b.heading), model.leg_ahead_m, model.leg_behind_m)
+    for k, (ox0, oy0, ox1, oy1) in enumerate(fm.obstacles):
+        d = quad_box_distance(quad, ox0, oy0, ox1, oy1)
+        if d < model.leg_clearance_m:
+            foot = "left" if s == LEFT else "right"
+            return _fail("leg_obstacle", d, model.leg_clearance_m,
+                         f"the {foot} leg swinging {_xy(*fa)} -> {_xy(*fb)} (knee {model.leg_ahead_m:g} m ahead of the "
+                         f"foot, thigh {model.leg_behind_m:g} m behind it) sweeps {d:.3f} m from obstacle "
+                         f"'{env.obstacles[k].name}'; the rule leg_obstacle needs >= {model.leg_clearance_m:.3f} m: "
+                         "keep the path, and the turns on it, further from the obstacle")
+    return OK
+
+
 # --- robot steps -----------------------------------------------------------------------------------
 def changes_level(a: Contact, b: Contact) -> bool:
     """True when the planner step a -> b goes to another level (a stair, a drop)."""
     return abs(a.z - b.z) > HEIGHT_TOLERANCE_M
 
 
-def step_contacts(from_contact: Contact, to_contact: Contact) -> tuple:
+def feet_together(previous, from_contact: Contact) -> bool:
+    """True when both feet stand beside ``from_contact``: at the plan's start (``previous`` None) or
+    after a step-to level change (its last two robot contacts are the same contact)."""
+    if previous is None:
+        return True
+    p, a = previous, from_contact
+    return p.x == a.x and p.y == a.y and p.z == a.z and p.heading == a.heading
+
+
+def steps_to(a: Contact, b: Contact, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> bool:
+    """True when the planner step a -> b is a level change walked step-to (model.step_to_rise_m)."""
+    return abs(a.z - b.z) > HEIGHT_TOLERANCE_M and abs(a.z - b.z) + HEIGHT_TOLERANCE_M >= model.step_to_rise_m
+
+
+def step_contacts(from_contact: Contact, to_contact: Contact, previous=None,
+                  model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> tuple:
     """The robot contacts after ``from_contact`` that walk the planner step to ``to_contact``.
 
     One level: the midpoint (a + 0.5 (b - a) in x, y, z and heading, the conversion's arithmetic)
-    and ``to_contact``; a level change: ``to_contact`` only (no contact fits on a 0.6 m stair run
-    between two risers with the edge distances above).
+    and ``to_contact``. A level change: ``to_contact`` only (step-over-step: no contact fits on a
+    0.6 m stair run between two risers with the edge distances above), or, when it rises or drops
+    at least ``model.step_to_rise_m``, step-to: ``to_contact`` twice (one foot steps onto the new
+    level, the other joins it), after ``from_contact`` once more when the feet do not stand together
+    there yet (``previous``, the robot contact before ``from_contact``: feet_together), so no swing
+    is longer than the planner step (step-over-step on 0.6 m treads swings a foot two treads on:
+    1.2 m in 0.45 s, which landed 11-23 cm short on env2 and env3).
     """
     a, b = from_contact, to_contact
     if changes_level(a, b):
-        return (Contact(*b),)
+        if not steps_to(a, b, model):
+            return (Contact(*b),)
+        if feet_together(previous, a):
+            return (Contact(*b), Contact(*b))
+        return (Contact(*a), Contact(*b), Contact(*b))
     mid = Contact(a.x + 0.5 * (b.x - a.x), a.y + 0.5 * (b.y - a.y), a.z + 0.5 * (b.z - a.z),
                   a.heading + 0.5 * (b.heading - a.heading))
     return (mid, Contact(*b))
 
 
-def previous_contact(before: Contact, from_contact: Contact) -> Contact:
+def previous_contact(before: Contact, from_contact: Contact, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> Contact:
     """The robot contact just before ``from_contact``, given the planner contact ``before`` it."""
-    return step_contacts(before, from_contact)[-2] if not changes_level(before, from_contact) else Contact(*before)
+    if changes_level(before, from_contact) and not steps_to(before, from_contact, model):
+        return Contact(*before)
+    return step_contacts(before, from_contact, None, model)[-2]
 
 
 def _foot(c: Contact, side: int, half: float) -> tuple:
@@ -570,10 +693,11 @@ def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: C
     (swing_obstacle). The search (successors.py, _astar_core.c) evaluates the same rules.
     """
     a = Contact(*from_contact)
-    contacts = step_contacts(a, Contact(*to_contact))
     prev = a if previous is None else Contact(*previous)
+    contacts = step_contacts(a, Contact(*to_contact), previous, model)
+    standing = contacts[-1:] if changes_level(a, Contact(*to_contact)) else contacts
     half = model.half_width_m
-    for c in contacts:
+    for c in standing:
         for side in (LEFT, RIGHT):
             check = foothold_admissible(env, _foot(c, side, half), c.z, model, (c.x, c.y))
             if not check.ok:
@@ -592,6 +716,11 @@ def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: C
             check = swing_path_check(env, _foot(line[i - 2], side, half), _foot(line[i], side, half), model)
             if not check.ok:
                 return check
+    for i in range(2, len(line)):
+        for side in (LEFT, RIGHT):
+            check = leg_sweep_check(env, line[i - 2], line[i], side, model)
+            if not check.ok:
+                return check
     return OK
 
 
@@ -603,17 +732,27 @@ def step_ok(fm: FootholdMap, previous: Contact, a: Contact, b: Contact) -> bool:
     model = fm.model
     half = model.half_width_m
     if abs(a.z - b.z) > HEIGHT_TOLERANCE_M:
-        contacts = (b,)
+        if abs(a.z - b.z) + HEIGHT_TOLERANCE_M >= model.step_to_rise_m:
+            # Step-to (step_contacts): b twice, after a once more unless the feet stand together at a.
+            together = previous is None or (previous.x == a.x and previous.y == a.y and previous.z == a.z
+                                            and previous.heading == a.heading)
+            contacts = (b, b) if together else (a, b, b)
+        else:
+            contacts = (b,)
+        standing = (b,)
     else:
         contacts = (Contact(a.x + 0.5 * (b.x - a.x), a.y + 0.5 * (b.y - a.y), a.z + 0.5 * (b.z - a.z),
                             a.heading + 0.5 * (b.heading - a.heading)), b)
+        standing = contacts
     # Feet of each contact: (left x, left y, right x, right y), one sin and cos per contact.
     feet = []
     for c in (previous if previous is not None else a, a, *contacts):
         sn, cs = math.sin(c.heading), math.cos(c.heading)
         feet.append((c.x - half * sn, c.y + half * cs, c.x - -1 * half * sn, c.y + -1 * half * cs, sn, cs))
-    for i, c in enumerate(contacts):
-        f = feet[2 + i]
+    # Foothold rules at each new contact (a's feet were checked when they landed there).
+    first = len(feet) - len(standing)
+    for i, c in enumerate(standing):
+        f = feet[first + i]
         if _foothold_violation(fm, f[0], f[1], c.z, c.x, c.y) is not None:
             return False
         if _foothold_violation(fm, f[2], f[3], c.z, c.x, c.y) is not None:
@@ -627,8 +766,8 @@ def step_ok(fm: FootholdMap, previous: Contact, a: Contact, b: Contact) -> bool:
             return False
         if -1 * (cs * (land[3] - stance[1]) - sn * (land[2] - stance[0])) < lateral_min:
             return False
-    clearance = model.obstacle_clearance_m
     if fm.obstacles:
+        clearance = model.obstacle_clearance_m
         for i in range(2, len(feet)):
             p, q = feet[i - 2], feet[i]
             for ox0, oy0, ox1, oy1 in fm.obstacles:
@@ -638,6 +777,17 @@ def step_ok(fm: FootholdMap, previous: Contact, a: Contact, b: Contact) -> bool:
                             or (ay > hi_y and by > hi_y)):
                         continue  # farther than the clearance along one axis
                     if segment_box_distance(ax, ay, bx, by, ox0, oy0, ox1, oy1) < clearance:
+                        return False
+        ahead, behind, leg = model.leg_ahead_m, model.leg_behind_m, model.leg_clearance_m
+        for i in range(2, len(feet)):
+            p, q = feet[i - 2], feet[i]
+            for k in (0, 2):
+                quad = _leg_sweep(p[k], p[k + 1], p[4], p[5], q[k], q[k + 1], q[4], q[5], ahead, behind)
+                lo_x, lo_y, hi_x, hi_y = _quad_bounds(quad)
+                for ox0, oy0, ox1, oy1 in fm.obstacles:
+                    if hi_x < ox0 - leg or lo_x > ox1 + leg or hi_y < oy0 - leg or lo_y > oy1 + leg:
+                        continue  # farther than the clearance along one axis
+                    if quad_box_distance(quad, ox0, oy0, ox1, oy1) < leg:
                         return False
     return True
 
@@ -652,19 +802,19 @@ def start_admissible(env, start: Contact, model: FootholdModel = DEFAULT_FOOTHOL
     return OK
 
 
-def plan_contacts(footsteps) -> list:
+def plan_contacts(footsteps, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> list:
     """The robot contact line of a plan's p_0 .. p_K [(x, y, z, heading)]: p_0 then step_contacts of each step."""
     points = [Contact(*map(float, p)) for p in footsteps]
     line = points[:1]
     for a, b in zip(points[:-1], points[1:]):
-        line.extend(step_contacts(a, b))
+        line.extend(step_contacts(a, b, line[-2] if len(line) > 1 else None, model))
     return line
 
 
 def plan_footholds(footsteps, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> list:
     """[(contact index, side, foot (x, y), level z, heading)] of both feet at every robot contact of the plan."""
     out = []
-    for i, c in enumerate(plan_contacts(footsteps)):
+    for i, c in enumerate(plan_contacts(footsteps, model)):
         for side in (LEFT, RIGHT):
             out.append((i, side, _foot(c, side, model.half_width_m), c.z, c.heading))
     return out
@@ -679,7 +829,7 @@ def check_plan(env, footsteps, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) ->
         if not check.ok:
             failures.append(check)
     for k in range(1, len(points)):
-        previous = None if k == 1 else previous_contact(points[k - 2], points[k - 1])
+        previous = None if k == 1 else previous_contact(points[k - 2], points[k - 1], model)
         check = step_admissible(env, previous, points[k - 1], points[k], model)
         if not check.ok:
             failures.append(check)

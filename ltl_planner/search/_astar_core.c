@@ -156,6 +156,7 @@ typedef struct {
     /* robot footholds (ltl_planner/environment/footholds.py step_ok); fh_enabled 0: the paper's check */
     int fh_enabled;
     double fh_half, fh_drop, fh_base, fh_per, fh_lat, fh_clear, fh_bucket, fh_tol, fh_slope;
+    double fh_leg_ahead, fh_leg_behind, fh_leg_clear, fh_step_to;
     int fh_npieces;
     const double *fh_pieces;       /* 6 per piece, highest precedence first: x0 y0 x1 y1 height ramp(-1) */
     const double *fh_ramps;        /* 7 per ramp: start_x start_y ux uy start_height end_height length */
@@ -672,30 +673,82 @@ static Contact mid_contact(Contact a, Contact b) {
     return m;
 }
 
-/* footholds.previous_contact: the robot contact before `here` given the planner contact before it. */
+/* footholds.steps_to: a level change walked step-to. */
+static int steps_to(const Search *s, Contact a, Contact b) {
+    return fabs(a.z - b.z) > s->fh_tol && fabs(a.z - b.z) + s->fh_tol >= s->fh_step_to;
+}
+
+/* footholds.previous_contact: the robot contact before `here` given the planner contact before it
+ * (step_contacts: a step-to level change ends with its end contact twice). */
 static Contact previous_contact(const Search *s, Contact before, Contact here) {
-    if (fabs(before.z - here.z) > s->fh_tol) return before;
+    if (fabs(before.z - here.z) > s->fh_tol) return steps_to(s, before, here) ? here : before;
     return mid_contact(before, here);
+}
+
+/* footholds._leg_sweep: b0 a0 a1 b1 of a leg swinging from foot (fx0, fy0) to (fx1, fy1). */
+static void leg_sweep(double fx0, double fy0, double sn0, double cs0, double fx1, double fy1, double sn1, double cs1,
+                      double ahead, double behind, double q[8]) {
+    q[0] = fx0 - behind * cs0;
+    q[1] = fy0 - behind * sn0;
+    q[2] = fx0 + ahead * cs0;
+    q[3] = fy0 + ahead * sn0;
+    q[4] = fx1 + ahead * cs1;
+    q[5] = fy1 + ahead * sn1;
+    q[6] = fx1 - behind * cs1;
+    q[7] = fy1 - behind * sn1;
+}
+
+/* footholds._point_in_quad */
+static int point_in_quad(double px, double py, const double q[8]) {
+    int inside = 0;
+    double jx = q[6], jy = q[7];
+    for (int k = 0; k < 8; k += 2) {
+        double ix = q[k], iy = q[k + 1];
+        if (((iy > py) != (jy > py)) && px < (jx - ix) * (py - iy) / (jy - iy) + ix) inside = !inside;
+        jx = ix;
+        jy = iy;
+    }
+    return inside;
+}
+
+/* footholds.quad_box_distance */
+static double quad_box_distance(const double q[8], double x0, double y0, double x1, double y1) {
+    if (point_in_quad(x0, y0, q)) return 0.0;
+    double d = segment_box_distance(q[6], q[7], q[0], q[1], x0, y0, x1, y1);
+    for (int k = 0; k < 6; k += 2) {
+        double e = segment_box_distance(q[k], q[k + 1], q[k + 2], q[k + 3], x0, y0, x1, y1);
+        if (e < d) d = e;
+    }
+    return d;
 }
 
 /* footholds.step_ok; has_previous 0 at the plan's start. */
 static int step_ok(const Search *s, int has_previous, Contact previous, Contact a, Contact b) {
     double half = s->fh_half;
-    Contact contacts[2];
-    int n;
+    Contact contacts[3];
+    int n, nstanding;
     if (fabs(a.z - b.z) > s->fh_tol) {
-        contacts[0] = b;
-        n = 1;
+        n = 0;
+        if (fabs(a.z - b.z) + s->fh_tol >= s->fh_step_to) {
+            /* step-to: b twice, after a once more unless the feet stand together at a */
+            int together = !has_previous || (previous.x == a.x && previous.y == a.y && previous.z == a.z &&
+                                             previous.heading == a.heading);
+            if (!together) contacts[n++] = a;
+            contacts[n++] = b;
+        }
+        contacts[n++] = b;
+        nstanding = 1;
     } else {
         contacts[0] = mid_contact(a, b);
         contacts[1] = b;
         n = 2;
+        nstanding = 2;
     }
-    Contact line[4];
+    Contact line[5];
     line[0] = has_previous ? previous : a;
     line[1] = a;
     for (int i = 0; i < n; i++) line[2 + i] = contacts[i];
-    double feet[4][6]; /* left x, left y, right x, right y, sin, cos */
+    double feet[5][6]; /* left x, left y, right x, right y, sin, cos */
     for (int i = 0; i < n + 2; i++) {
         double sn = sin(line[i].heading), cs = cos(line[i].heading);
         feet[i][0] = line[i].x - half * sn;
@@ -705,9 +758,10 @@ static int step_ok(const Search *s, int has_previous, Contact previous, Contact 
         feet[i][4] = sn;
         feet[i][5] = cs;
     }
-    for (int i = 0; i < n; i++) {
-        const double *f = feet[2 + i];
-        const Contact *c = &contacts[i];
+    int first = n + 2 - nstanding;
+    for (int i = 0; i < nstanding; i++) {
+        const double *f = feet[first + i];
+        const Contact *c = &line[first + i];
         if (!foothold_ok(s, f[0], f[1], c->z, c->x, c->y)) return 0;
         if (!foothold_ok(s, f[2], f[3], c->z, c->x, c->y)) return 0;
     }
@@ -717,18 +771,40 @@ static int step_ok(const Search *s, int has_previous, Contact previous, Contact 
         if (cs * (ld[1] - st[3]) - sn * (ld[0] - st[2]) < s->fh_lat) return 0;
         if (-(cs * (ld[3] - st[1]) - sn * (ld[2] - st[0])) < s->fh_lat) return 0;
     }
-    for (int i = 2; i < n + 2; i++) {
-        const double *p = feet[i - 2], *q = feet[i];
-        for (int k = 0; k < s->nobs; k++) {
-            const double *o = s->raw_obstacles + 4 * k;
-            double clear = s->fh_clear;
-            double lo_x = o[0] - clear, hi_x = o[2] + clear, lo_y = o[1] - clear, hi_y = o[3] + clear;
-            for (int side = 0; side < 2; side++) {
-                double ax = p[2 * side], ay = p[2 * side + 1], bx = q[2 * side], by = q[2 * side + 1];
-                if ((ax < lo_x && bx < lo_x) || (ax > hi_x && bx > hi_x) || (ay < lo_y && by < lo_y) ||
-                    (ay > hi_y && by > hi_y))
-                    continue;
-                if (segment_box_distance(ax, ay, bx, by, o[0], o[1], o[2], o[3]) < clear) return 0;
+    if (s->nobs > 0) {
+        for (int i = 2; i < n + 2; i++) {
+            const double *p = feet[i - 2], *q = feet[i];
+            for (int k = 0; k < s->nobs; k++) {
+                const double *o = s->raw_obstacles + 4 * k;
+                double clear = s->fh_clear;
+                double lo_x = o[0] - clear, hi_x = o[2] + clear, lo_y = o[1] - clear, hi_y = o[3] + clear;
+                for (int side = 0; side < 2; side++) {
+                    double ax = p[2 * side], ay = p[2 * side + 1], bx = q[2 * side], by = q[2 * side + 1];
+                    if ((ax < lo_x && bx < lo_x) || (ax > hi_x && bx > hi_x) || (ay < lo_y && by < lo_y) ||
+                        (ay > hi_y && by > hi_y))
+                        continue;
+                    if (segment_box_distance(ax, ay, bx, by, o[0], o[1], o[2], o[3]) < clear) return 0;
+                }
+            }
+        }
+        double ahead = s->fh_leg_ahead, behind = s->fh_leg_behind, leg = s->fh_leg_clear;
+        for (int i = 2; i < n + 2; i++) {
+            const double *p = feet[i - 2], *q = feet[i];
+            for (int k = 0; k < 4; k += 2) {
+                double quad[8];
+                leg_sweep(p[k], p[k + 1], p[4], p[5], q[k], q[k + 1], q[4], q[5], ahead, behind, quad);
+                double lo_x = quad[0], hi_x = quad[0], lo_y = quad[1], hi_y = quad[1];
+                for (int m = 2; m < 8; m += 2) {
+                    if (quad[m] < lo_x) lo_x = quad[m];
+                    if (quad[m] > hi_x) hi_x = quad[m];
+                    if (quad[m + 1] < lo_y) lo_y = quad[m + 1];
+                    if (quad[m + 1] > hi_y) hi_y = quad[m + 1];
+                }
+                for (int j = 0; j < s->nobs; j++) {
+                    const double *o = s->raw_obstacles + 4 * j;
+                    if (hi_x < o[0] - leg || lo_x > o[2] + leg || hi_y < o[1] - leg || lo_y > o[3] + leg) continue;
+                    if (quad_box_distance(quad, o[0], o[1], o[2], o[3]) < leg) return 0;
+                }
             }
         }
     }
@@ -1116,12 +1192,14 @@ static void read_terrain(Search *s, PyObject *problem, const Buf *pieces, const 
 /* The foothold part of the problem dict (see _foothold_arrays in compiled.py). */
 static void read_footholds(Search *s, PyObject *problem, const Buf *fb, int *err) {
     s->fh_enabled = (int)dict_double(problem, "foothold_enabled", err);
-    static const char *names[9] = {"foothold_half_width", "foothold_drop_edge", "foothold_base", "foothold_per_drop",
-                                   "foothold_lateral_min", "foothold_clearance", "foothold_bucket",
-                                   "foothold_tolerance", "foothold_max_slope"};
-    double *dst[9] = {&s->fh_half, &s->fh_drop, &s->fh_base, &s->fh_per, &s->fh_lat, &s->fh_clear, &s->fh_bucket,
-                      &s->fh_tol, &s->fh_slope};
-    for (int k = 0; k < 9; k++) *dst[k] = dict_double(problem, names[k], err);
+    static const char *names[13] = {"foothold_half_width", "foothold_drop_edge", "foothold_base", "foothold_per_drop",
+                                    "foothold_lateral_min", "foothold_clearance", "foothold_bucket",
+                                    "foothold_tolerance", "foothold_max_slope", "foothold_leg_ahead",
+                                    "foothold_leg_behind", "foothold_leg_clearance", "foothold_step_to_rise"};
+    double *dst[13] = {&s->fh_half,       &s->fh_drop,      &s->fh_base,       &s->fh_per,       &s->fh_lat,
+                       &s->fh_clear,      &s->fh_bucket,    &s->fh_tol,        &s->fh_slope,     &s->fh_leg_ahead,
+                       &s->fh_leg_behind, &s->fh_leg_clear, &s->fh_step_to};
+    for (int k = 0; k < 13; k++) *dst[k] = dict_double(problem, names[k], err);
     s->fh_nx = (int64_t)dict_double(problem, "foothold_nx", err);
     s->fh_ny = (int64_t)dict_double(problem, "foothold_ny", err);
     s->fh_npieces = (int)(NITEMS(fb[0]) / 6);

@@ -135,7 +135,9 @@ def _foothold_arrays(foothold_map) -> dict:
                   "foothold_bucket_uniform": np.zeros(0, dtype=np.int64)}
         numbers = dict.fromkeys(("foothold_half_width", "foothold_drop_edge", "foothold_base", "foothold_per_drop",
                                  "foothold_lateral_min", "foothold_clearance", "foothold_bucket",
-                                 "foothold_tolerance", "foothold_max_slope", "foothold_nx", "foothold_ny"), 0.0)
+                                 "foothold_tolerance", "foothold_max_slope", "foothold_nx", "foothold_ny",
+                                 "foothold_leg_ahead", "foothold_leg_behind", "foothold_leg_clearance",
+                                 "foothold_step_to_rise"), 0.0)
         return {"foothold_enabled": 0.0, **arrays, **numbers}
     model = fm.model
     starts = np.cumsum([0] + [len(cells) for cells in fm.bucket_cells]).astype(np.int64)
@@ -153,6 +155,8 @@ def _foothold_arrays(foothold_map) -> dict:
         "foothold_clearance": float(model.obstacle_clearance_m), "foothold_bucket": float(footholds._BUCKET_M),
         "foothold_tolerance": float(footholds.HEIGHT_TOLERANCE_M), "foothold_max_slope": float(footholds.MAX_FOOT_SLOPE),
         "foothold_nx": float(fm.nx), "foothold_ny": float(fm.ny),
+        "foothold_leg_ahead": float(model.leg_ahead_m), "foothold_leg_behind": float(model.leg_behind_m),
+        "foothold_leg_clearance": float(model.leg_clearance_m), "foothold_step_to_rise": float(model.step_to_rise_m),
     }
 
 

@@ -252,7 +252,7 @@ class SuccessorGenerator:
             here = Contact(node.x, node.y, node.z, node.heading)
             parent = node.parent
             previous = None if parent is None else previous_contact(
-                Contact(parent.x, parent.y, parent.z, parent.heading), here)
+                Contact(parent.x, parent.y, parent.z, parent.heading), here, fm.model)
         for gi, (length, v1, z1, primitive, variants) in enumerate(groups):
             if bad_group is not None and bad_group[gi]:
                 continue

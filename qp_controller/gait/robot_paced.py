@@ -59,6 +59,12 @@ class RobotFootholds:
         return foothold_admissible(self.environment, (x_m, y_m), level_m, self.model).ok
 
 
+# A step of the step-to stair gait (footholds.step_contacts with FootholdModel.step_to_rise_m: one
+# foot onto the new level, then the other beside it, 0.6 m swings) [s]. Measured on env2 phi1
+# (ltl_walk loop, first 24 planner steps): with 0.45 s the touchdown DCM error grew to 0.157 m over
+# the stairs up (the robot falling behind: in the step-to cycle the DCM at a step-up touchdown is
+# only L / (e^{2 omega T} - 1) = 2 cm ahead of the foot at 0.45 s); with 0.4 s it stayed <= 0.065 m.
+STEP_TO_STEP_S = 0.4
 # Around a planned foothold the model rejects, the conversion looks this far for one it accepts [m].
 FOOTHOLD_SEARCH_RADIUS_M = 0.15
 
@@ -66,11 +72,11 @@ FOOTHOLD_SEARCH_RADIUS_M = 0.15
 def model_paced_plan(
     contact_points, first_foot: str, footholds: RobotFootholds, step_duration_s: float = 0.4,
     level_change_step_s: float = 0.45, com_height_m: float = PACED_COM_HEIGHT_M,
-    replacing_from: np.ndarray | None = None,
+    replacing_from: np.ndarray | None = None, step_to_step_s: float = STEP_TO_STEP_S,
 ) -> WalkingPlan:
     """robot_paced_plan with the robot's foothold model: the robot contacts are the ones the
     planner checked (footholds.plan_contacts: the midpoint and the end of a step on one level, the
-    end only of a level change), each foot at footholds.foot_position_in_world on its contact's
+    end of a level change, twice when walked step-to), each foot at footholds.foot_position_in_world on its contact's
     level. A foot the model rejects (a plan made without the model) is moved to the nearest point
     it accepts that keeps the lateral separation from the stance foot (along the heading first,
     then sideways, up to FOOTHOLD_SEARCH_RADIUS_M), else kept; the plan carries the model so the
@@ -80,7 +86,7 @@ def model_paced_plan(
     if len(points) < 2:
         raise PlanError(f"{len(points)} contact points; a robot-paced walk needs p_0 and at least one step")
     model = footholds.model
-    contacts = plan_contacts(points)
+    contacts = plan_contacts(points, model)
 
     def side_of(foot: str) -> int:
         return 1 if foot == FEET[0] else -1
@@ -104,9 +110,19 @@ def model_paced_plan(
     time_s = INITIAL_DOUBLE_SUPPORT_S if replacing_from is None else 0.0
     other_xyz = foot_xyz(c0, other) if replacing_from is None else np.array(replacing_from, dtype=float).reshape(3)
     footsteps = [Footstep(other, other_xyz, c0.heading, 0.0), Footstep(first_foot, foot_xyz(c0, first_foot), c0.heading, time_s)]
-    for previous, contact in zip(contacts[:-1], contacts[1:]):
+    for i in range(1, len(contacts)):
+        previous, contact = contacts[i - 1], contacts[i]
         foot = FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0]
-        time_s += level_change_step_s if changes_level(previous, contact) else step_duration_s
+        # A step-to level change (footholds.step_contacts: its contact twice) is walked in
+        # step_to_step_s per foot, a step-over-step one in level_change_step_s.
+        lifted_from = contacts[i - 2] if i >= 2 else contacts[0]
+        stepping_to = contact == previous or (i + 1 < len(contacts) and contacts[i + 1] == contact)
+        if stepping_to and (changes_level(previous, contact) or changes_level(lifted_from, contact)):
+            time_s += step_to_step_s
+        elif changes_level(previous, contact):
+            time_s += level_change_step_s
+        else:
+            time_s += step_duration_s
         stance_xy = footsteps[-1].position_in_world[:2]
         footsteps.append(Footstep(foot, foot_xyz(contact, foot, stance_xy), contact.heading, time_s))
     height = footholds.environment.terrain.height_scalar

@@ -39,6 +39,8 @@ STAIRS = """
       - {name: crate, box: {min: [1.0, 0.2], max: [1.4, 0.6]}, height: 0.6}
 """
 MODEL = FootholdModel()
+# Level changes of 0.1 m or more walked step-to (footholds.step_contacts).
+STEP_TO = FootholdModel(step_to_rise_m=0.1)
 
 
 @pytest.fixture(scope="module")
@@ -123,6 +125,7 @@ def test_turning_stair_step_fails_for_one_foot_and_a_straight_one_passes(stairs)
     a = Contact(1.6, 2.0, 0.0, 0.0)
     straight = Contact(2.2, 2.0, 0.15, 0.0)
     assert step_contacts(a, straight) == (straight,)  # a level change is one robot step
+    assert step_contacts(a, straight, None, STEP_TO) == (straight, straight)  # ... or walked step-to
     assert step_admissible(stairs, None, a, straight, MODEL).ok
     turning = Contact(2.2, 2.0, 0.15, 0.3)
     check = step_admissible(stairs, None, a, turning, MODEL)
@@ -190,6 +193,18 @@ def test_every_foothold_of_the_shipped_plans_passes_the_model(case):
     # A stair step turning 0.3 rad would cross one foot assignment (0.018 m < 0.08 m): none turns.
     stair_steps = [(a, b) for a, b in zip(result.footsteps[:-1], result.footsteps[1:]) if abs(a[2] - b[2]) > 1e-6]
     assert stair_steps and all(a[3] == b[3] for a, b in stair_steps)
+    # Step-to on the stairs: every foothold admissible too, and no swing much longer than the longest
+    # planner step (0.6 m), where step-over-step puts each foot two treads on (1.2 m swings that
+    # landed short on env2 and env3).
+    result = plan(env, load_tasks()[task], scenario="scn1", footholds=STEP_TO, timeout_s=120.0, engine=engine)
+    assert result.status == "succeeded", result.reason
+    assert check_plan(env, result.footsteps, STEP_TO) == []
+    line = plan_contacts(result.footsteps, STEP_TO)
+    for i in range(2, len(line)):
+        for side in (LEFT, RIGHT):
+            start = foot_position_in_world((line[i - 2].x, line[i - 2].y), line[i - 2].heading, side, STEP_TO)
+            end = foot_position_in_world((line[i].x, line[i].y), line[i].heading, side, STEP_TO)
+            assert math.dist(start, end) <= 0.65, (i, side)  # 0.6 m and an outer foot's turn
 
 
 def test_the_start_feet_are_checked(tmp_path):
