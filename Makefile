@@ -74,9 +74,9 @@ lint: setup
 	$(VENV)/bin/lint-imports
 
 bench: setup
-	$(PY) -m ltl_planner.automaton.bench
+	$(PY) -m bench.automaton_bench
 	$(PY) -m ltl_planner.bench
-	$(PY) -m qp_controller.bench_tick
+	$(PY) -m bench.tick_bench
 
 clean:
 	rm -rf build runs

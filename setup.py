@@ -35,7 +35,10 @@ ASTAR_CORE = Extension(
 setup(
     name=PACKAGE_NAME,
     version="0.1.0",
-    packages=find_packages(include=["ltl_planner*", "qp_controller*", "sim_bridge*", "ltl_locomotion*"]),
+    # bench/ too: three benchmarks are console scripts, which must point into an installed package.
+    packages=find_packages(
+        include=["ltl_planner*", "qp_controller*", "sim_bridge*", "ltl_locomotion*", "bench", "bench.*"]
+    ),
     data_files=[
         ("share/ament_index/resource_index/packages", [os.path.join("resource", PACKAGE_NAME)]),
         (os.path.join("share", PACKAGE_NAME), ["package.xml"]),
@@ -67,9 +70,9 @@ setup(
             "ltl_automaton = ltl_planner.automaton.__main__:main",
             "ltl_plan_bench = ltl_planner.bench:main",
             "ltl_plan_plot = ltl_planner.plot:main",
-            "ltl_push_bench = ltl_locomotion.push_bench:main",
-            "ltl_qp_fault_bench = ltl_locomotion.qp_fault_bench:main",
-            "ltl_qp_solve_bound_bench = ltl_locomotion.qp_solve_bound_bench:main",
+            "ltl_push_bench = bench.push_bench:main",
+            "ltl_qp_fault_bench = bench.qp_fault_bench:main",
+            "ltl_qp_solve_bound_bench = bench.qp_solve_bound_bench:main",
         ],
     },
 )

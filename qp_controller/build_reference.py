@@ -4,7 +4,7 @@
 These are the original implementations (one CostTerm / row block per task and constraint, full
 matrix products, Pinocchio's kinematics evaluated twice). The fast path in build.py and
 model_terms.py must produce the same numbers (tests/qp_controller/test_tick_equivalence.py checks
-it to 1e-9); ``python -m qp_controller.bench_tick`` times both.
+it to 1e-9); ``python -m bench.tick_bench`` times both.
 """
 
 import time

@@ -59,7 +59,7 @@ from sim_bridge.observation import Observation
 
 # ControllerConfig is re-exported: callers build the controller and its configuration from this module.
 # state_from_observation, compute_model_terms, build_qp and solve_qp are called through this module's
-# names: qp_controller.bench_tick times the tick's stages by swapping them.
+# names: bench.tick_bench times the tick's stages by swapping them.
 __all__ = ["ControllerConfig", "WalkingController"]
 
 
@@ -69,7 +69,7 @@ class WalkingController:
     def __init__(self, robot: RobotModel, config: ControllerConfig = ControllerConfig(), solver=None) -> None:
         """``solver``: what solve_qp solves with (``solve(problem)``, ``reset()``, ``settings``, like
         qp_controller.solve.ProxQpSolver); None builds a ProxQpSolver with ``config.solver``. Tests
-        pass a fault-injecting wrapper here (qp_controller.fault_injection)."""
+        pass a fault-injecting wrapper here (bench.fault_injection)."""
         self.robot = robot
         self.config = config
         self._data = robot.model.createData()

@@ -7,8 +7,8 @@ import time
 
 import pytest
 
+from bench.automaton_bench import PROPS8, complete_tree
 from ltl_planner.automaton import TranslationLimitError, translate
-from ltl_planner.automaton.bench import PROPS8, complete_tree
 from ltl_planner.automaton.deadline import Deadline
 from ltl_planner.automaton.minimize import minimize
 

@@ -5,8 +5,8 @@ import random
 
 import pytest
 
+from bench.automaton_bench import PROPS8, complete_tree
 from ltl_planner.automaton import reference, translate
-from ltl_planner.automaton.bench import PROPS8, complete_tree
 from ltl_planner.automaton.exceptions import ReferenceToolError
 from ltl_planner.automaton.reference import (
     MonaDfa,

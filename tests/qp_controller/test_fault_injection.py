@@ -4,8 +4,8 @@ its safe command while the QP fails, reports the solver status, and returns to t
 import numpy as np
 import pytest
 
-from ltl_locomotion.disturbed_walk import run_disturbed
-from qp_controller.fault_injection import FaultInjectingSolver, FaultInjectionError, FaultWindow, corrupt
+from bench.disturbed_walk import run_disturbed
+from bench.fault_injection import FaultInjectingSolver, FaultInjectionError, FaultWindow, corrupt
 from qp_controller.problem import QpProblem, VariableLayout
 from qp_controller.solve import check_problem
 

@@ -4,7 +4,7 @@ detected as a fall with its reason, and the Push arithmetic gives exactly the im
 import numpy as np
 import pytest
 
-from ltl_locomotion.disturbed_walk import run_disturbed
+from bench.disturbed_walk import run_disturbed
 from sim_bridge.disturbance import LATERAL_IN_WORLD, DisturbanceError, Push
 
 

@@ -1,6 +1,6 @@
-"""Benchmark: ``python -m ltl_planner.automaton.bench`` prints translation and stepping times.
+"""Benchmark: ``python -m bench.automaton_bench`` prints translation and stepping times.
 
-Targets (issue 3): paper formulas (eq. 5, 16, 17) < 5 ms each; an 8-proposition
+Targets: paper formulas (eq. 5, 16, 17) < 5 ms each; an 8-proposition
 formula of nesting depth 6 < 1 s; ``step_mask`` < 0.5 us per call.  Families of
 large formulas (random depth-6 formulas and complete binary trees of depth 6
 over 8 propositions) are reported as distributions.  When ``mona`` and the
@@ -9,7 +9,7 @@ they translate the same formulas in the same run, side by side, and their
 automata are checked against ours (exact language equality on non-empty words,
 and random traces).
 
-``--corpus FILE`` (issue 15) instead runs every formula of a corpus of
+``--corpus FILE`` instead runs every formula of a corpus of
 third-party formulas (bench/automaton/corpus.txt, sources written down in it)
 through both translators in the same run and prints CPU times (ours: this
 process; MONA: the ``mona`` process's own rusage) with per-bucket medians by
@@ -26,11 +26,13 @@ from ltl_planner.automaton.exceptions import ReferenceToolError, TranslationLimi
 from ltl_planner.automaton.formula import AP, FormulaBuilder
 from ltl_planner.automaton.parser import parse
 from ltl_planner.automaton.translate import translate
+from ltl_planner.tasks import load_tasks
 
+# Eq. (5), the paper's example; eqs. (16) and (17), its tasks, from config/tasks.yaml.
 PAPER = {
     "eq5": "F red & F G yellow & G !green",
-    "eq16": "((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs",
-    "eq17": "F blue & F red & F G yellow & G !obs",
+    "eq16": load_tasks()["phi1"],
+    "eq17": load_tasks()["phi2"],
 }
 _UNARY = ("!", "X", "F", "G")
 _BINARY = ("&", "|", "U", "R", "->")
@@ -256,7 +258,7 @@ def _corpus(path: str, timeout_s: float, repeats: int) -> None:
 
 def main(argv=None) -> int:
     """Print the benchmark numbers."""
-    parser = argparse.ArgumentParser(prog="python -m ltl_planner.automaton.bench")
+    parser = argparse.ArgumentParser(prog="python -m bench.automaton_bench")
     parser.add_argument("--repeats", type=int, default=20, help="runs per paper formula")
     parser.add_argument("--random-formulas", type=int, default=50)
     parser.add_argument("--trees", type=int, default=10, help="complete trees per family")

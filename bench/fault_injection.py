@@ -1,4 +1,5 @@
-"""Test support: a solver wrapper that makes the real ProxSuite adapter fail on purpose (issue 7).
+"""Fault injection for the tests and the QP-fault benches: a solver wrapper that makes the real
+ProxSuite adapter fail on purpose.
 
 ``FaultInjectingSolver`` wraps a ProxQpSolver and, for the solve calls in a window, hands the
 *real* adapter a corrupted problem so that the failure comes out of the adapter as it would in
@@ -7,11 +8,9 @@ the field:
 - "nan": H and g filled with NaN; the adapter's pre-check reports "not_finite_problem" without
   calling ProxQP.
 - "infeasible": contradictory bounds (two copies of one inequality row, l_2 > u_1); the pre-check
-  finds the two parallel rows and reports "infeasible_bounds" without calling ProxQP. (Handed to
-  ProxQP 0.8.0 itself, this ran to the iteration cap: "max_iterations".)
+  finds the two parallel rows and reports "infeasible_bounds" without calling ProxQP.
 - "crossed_bounds": l := u + 1 on every inequality row; the pre-check reports "infeasible_bounds".
-  (Handed to ProxQP itself: "max_iterations" after every inner loop ran to its cap, the most
-  expensive failure measured, 0.2 s at the walking controller's former 300 x 20 caps.)
+  (What ProxQP itself does on these two: docs/faults_control.md.)
 - "infeasible_combination": three rows that contradict only together (row k := -(C_i + C_j) with
   u_k < -(u_i + u_j), no two of them parallel), which the pre-check cannot see; ProxQP runs to its
   iteration cap ("max_iterations") or, from some warm starts, proves it ("primal_infeasible"), so

@@ -1,4 +1,4 @@
-"""One closed-loop walk with an injected fault: an external push and/or a failing QP (issue 7).
+"""One closed-loop walk with an injected fault: an external push and/or a failing QP.
 
 Same loop as ltl_locomotion.walk.run_scenario (real PyBullet DIRECT, joint torques only), plus:
 a Push applied before the steps it covers, an optional solver wrapper installed in the controller,
@@ -12,18 +12,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bench.fault_injection import inject_solver
 from ltl_locomotion.scenario import Scenario
 from ltl_locomotion.walk import flat_scenario
-from qp_controller.fault_injection import inject_solver
 from qp_controller.robot_model import load_robot_model, standing_posture
 from qp_controller.walking_controller import ControllerConfig, WalkingController
 from sim_bridge.disturbance import Push
 from sim_bridge.fall_detection import detect_fall
 from sim_bridge.pybullet_backend import PyBulletBackend
 
-#: A torque counts as over its limit beyond this [N m]: ProxQP meets the QP's torque bounds to its
-#: eps_abs = 1e-6 (a solved tick was measured at 60.00000024 N m on a 60 N m joint; the backend
-#: clips it), so a stricter check would flag solver tolerance, not a fault.
+#: A torque counts as over its limit beyond this [N m]: ProxQP meets the QP's torque bounds only to
+#: its eps_abs = 1e-6 (the backend clips the rest), so a stricter check would flag solver
+#: tolerance, not a fault.
 TORQUE_LIMIT_TOLERANCE_NM = 1e-6
 
 
@@ -52,7 +52,7 @@ def run_disturbed(scenario: Scenario | None = None, push: Push | None = None, so
                   on_tick=None) -> DisturbedResult:
     """Walk ``scenario`` (default flat10) until ``end_time_s`` of simulator time (default: plan
     end + 0.6 s) or the first fall. ``solver_wrapper(inner) -> solver`` wraps the controller's
-    ProxSuite adapter (qp_controller.fault_injection); ``on_tick(controller, observation,
+    ProxSuite adapter (bench.fault_injection); ``on_tick(controller, observation,
     diagnostics)`` is called after each step."""
     scenario = scenario if scenario is not None else flat_scenario()
     robot = load_robot_model()

@@ -1,6 +1,6 @@
-"""``python -m ltl_locomotion.qp_fault_bench``: longest QP-fault window survived while walking (issue 7).
+"""``python -m bench.qp_fault_bench``: longest QP-fault window survived while walking.
 
-Walking flat10, the QP fails (qp_controller.fault_injection: "nan" = NaN problem ->
+Walking flat10, the QP fails (bench.fault_injection: "nan" = NaN problem ->
 "not_finite_problem", "infeasible" = contradictory bounds -> "infeasible_bounds", both found by the
 adapter's pre-check without calling ProxQP; "crossed_bounds" and "infeasible_combination" -> see
 that module) for a window of consecutive 1 ms ticks starting at one of several gait phases
@@ -19,8 +19,8 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from ltl_locomotion.disturbed_walk import run_disturbed
-from qp_controller.fault_injection import FAULT_KINDS, FaultInjectingSolver, FaultWindow
+from bench.disturbed_walk import run_disturbed
+from bench.fault_injection import FAULT_KINDS, FaultInjectingSolver, FaultWindow
 from qp_controller.solve import ProxQpSolver, SolverSettings
 
 WINDOWS_TICKS = (10, 25, 50, 75, 100, 150, 200, 300)

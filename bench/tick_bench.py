@@ -1,4 +1,4 @@
-"""Tick-time benchmark: ``python -m qp_controller.bench_tick [SCENARIO] [--adapter-caps] [--no-reference]``.
+"""Tick-time benchmark: ``python -m bench.tick_bench [SCENARIO] [--adapter-caps] [--no-reference]``.
 
 Runs a whole ltl_walk scenario closed loop (flat10 by default) and prints p50/p90/p99/max of each
 stage of a 1 ms tick: model update (state_from_observation + compute_model_terms), QP build
@@ -239,7 +239,7 @@ def format_result(result: BenchResult) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmark tables; returns 0."""
-    parser = argparse.ArgumentParser(prog="python -m qp_controller.bench_tick", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m bench.tick_bench", description=__doc__.splitlines()[0])
     parser.add_argument("scenario", nargs="?", default="flat10")
     parser.add_argument("--no-reference", action="store_true", help="skip the run of the original code path")
     parser.add_argument(

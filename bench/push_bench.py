@@ -1,4 +1,4 @@
-"""``python -m ltl_locomotion.push_bench``: largest push survived while walking flat (issue 7).
+"""``python -m bench.push_bench``: largest push survived while walking flat.
 
 For each direction (lateral = world y, sagittal = world x; the robot walks along +x) and each
 seed, one push is applied at a seeded random time of the gait, t ~ U(1.2 s, 2.4 s) of simulator
@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ltl_locomotion.disturbed_walk import run_disturbed
+from bench.disturbed_walk import run_disturbed
 from ltl_locomotion.walk import flat_scenario
 from sim_bridge.disturbance import LATERAL_IN_WORLD, SAGITTAL_IN_WORLD, Push
 

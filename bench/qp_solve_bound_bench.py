@@ -1,4 +1,4 @@
-"""``python -m ltl_locomotion.qp_solve_bound_bench``: what a QP fault costs the adapter, and what the caps cost a walk.
+"""``python -m bench.qp_solve_bound_bench``: what a QP fault costs the adapter, and what the caps cost a walk.
 
 Three measurements (docs/faults_control.md, "QP faults"):
 
@@ -7,7 +7,7 @@ Three measurements (docs/faults_control.md, "QP faults"):
    ticks after the stop state (must be 0), the solver statuses, and the distribution of ProxQP's
    outer and inner iteration counts per solve.
 2. Faulted solves: QPs recorded on the flat10 walk (every 100th solve call from 1000 to 3000) are
-   corrupted with each qp_controller.fault_injection kind and solved by a solver warm-started on the
+   corrupted with each bench.fault_injection kind and solved by a solver warm-started on the
    clean QP (as in the walk), then once more (cold: a failure drops the warm start); per setting and
    kind the statuses, and the median and maximum over all these calls of the inner iterations and
    of the time, wall clock and this thread's CPU time (time.thread_time; the machine is shared,
@@ -32,9 +32,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from ltl_locomotion.disturbed_walk import run_disturbed
+from bench.disturbed_walk import run_disturbed
+from bench.fault_injection import FAULT_KINDS, corrupt
 from ltl_locomotion.walk import build_scenario
-from qp_controller.fault_injection import FAULT_KINDS, corrupt
 from qp_controller.solve import ProxQpSolver, SolverSettings, check_problem, row_families
 from qp_controller.walking_controller import ControllerConfig
 
