@@ -103,8 +103,8 @@ class WorkerConfig:
         heuristic: A* heuristic name.
         memory_limit_mb: address-space cap of the worker process [MiB]; 0 for none.
         body_clearance_m: plan with the environment's robot.clearance_m raised to at least this [m]
-            (Environment.with_body_clearance); 0 keeps the file's value. The graph no longer sets it:
-            the robot's footholds replace it.
+            (Environment.with_body_clearance); 0 keeps the file's value. The graph leaves it at 0:
+            the robot's footholds check the body.
         footholds: the robot's FootholdModel (ltl_planner.environment.footholds) the plans check
             both feet with; None: the paper's contact-point check.
     """
@@ -290,11 +290,6 @@ class PlanningWorker:
         self._active = self._standby
         self._cancel_deadline = None
         self._standby = self._start_process()
-
-    def busy_job(self) -> PlanningJob | None:
-        """The job in flight, or None."""
-        with self._lock:
-            return self._current
 
     def submit(self, job: PlanningJob, timeout_s: float) -> PlanningJob | None:
         """Plan ``job``, preempting the job in flight; return the preempted job, if any.

@@ -21,15 +21,3 @@ class StateError(QpControllerError):
         self.value = value
         super().__init__(f"{what} = {value!r} is not usable; the observation must be finite and name every joint")
 
-
-class QpSolveError(QpControllerError):
-    """ProxSuite returned no usable solution. Carries the problem and the translated status."""
-
-    def __init__(self, status: str, iterations: int, problem: object) -> None:
-        self.status = status
-        self.iterations = iterations
-        self.problem = problem
-        super().__init__(
-            f"QP not solved: status '{status}' after {iterations} iterations; "
-            "the controller falls back to its safe command"
-        )

@@ -4,8 +4,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from qp_controller.plan import FEET
-
 
 @dataclass(frozen=True)
 class QpWeights:
@@ -52,7 +50,3 @@ class TaskReferences:
     friction_coefficient: float = 0.8
     max_normal_force_n: float = 1500.0
     joint_limit_horizon_s: float = 0.05
-
-    def foot_order(self) -> tuple[str, ...]:
-        """Feet in decision-vector order."""
-        return FEET

@@ -7,8 +7,6 @@ sim_bridge.pybullet_backend; ``terrain_from_environment`` adapts the planner's E
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from sim_bridge.exceptions import TerrainError
 
 
@@ -88,14 +86,6 @@ def stairs(
             )
         )
     return tuple(boxes)
-
-
-def box_corners_xy(box: TerrainBox) -> np.ndarray:
-    """The four xy corners of a box's footprint in world [m] (4x2)."""
-    hx, hy, _ = box.half_extents_m
-    c, s = np.cos(box.yaw_rad), np.sin(box.yaw_rad)
-    local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
-    return local @ np.array([[c, s], [-s, c]]) + np.array(box.centre_in_world[:2])
 
 
 def terrain_from_environment(environment) -> TerrainDescription:

@@ -25,9 +25,8 @@ MAX_BDD_NODES = 2_000_000
 """Most BDD nodes one translation may create (about 200 MB of Python objects)."""
 
 # Cache and unique-table keys are ints packed from node ids (< 2^_SHIFT), not
-# tuples: ints are not tracked by the cyclic garbage collector, whose full passes
-# over millions of tuple keys took 20-40 ms at a time (a pause the time bound
-# could not see) and cost memory.
+# tuples: the cyclic garbage collector does not track ints, so its passes stay
+# short (docs/automaton.md, "Why the code is as it is").
 _SHIFT = max(21, MAX_BDD_NODES.bit_length())
 _MASK = (1 << _SHIFT) - 1
 
@@ -51,11 +50,6 @@ class BddManager:
         # Work done since the last clock read, summed over calls: many cheap
         # calls must reach a check as surely as one long one.
         self._work = 0
-
-    @property
-    def num_nodes(self) -> int:
-        """Nodes created so far, terminals included."""
-        return len(self.var)
 
     def check_deadline(self) -> None:
         """Raise TranslationLimitError once the translation has run past its timeout."""

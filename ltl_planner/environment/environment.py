@@ -3,7 +3,6 @@
 Load one with ``Environment.from_yaml(path)``; see docs/planner.md for the schema.
 """
 
-import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -133,6 +132,3 @@ class Environment:
         around = (h(x, y), h(x + m, y), h(x - m, y), h(x, y + m), h(x, y - m))
         # A ramp changes height by slope * 2m across the probe; a tread edge by a whole rise.
         return max(around) - min(around) <= MAX_FOOT_SLOPE * 2.0 * m
-
-    def start_heading_unit(self) -> tuple:
-        return (math.cos(self.start.heading_rad), math.sin(self.start.heading_rad))

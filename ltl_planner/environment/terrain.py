@@ -118,14 +118,6 @@ class TerrainBox:
     pitch_rad: float = 0.0
     name: str = ""
 
-    def world_R_box(self) -> np.ndarray:
-        """Rotation matrix R_z(yaw) R_y(pitch) of the box in the world [-]."""
-        cy, sy = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
-        cp, sp = math.cos(self.pitch_rad), math.sin(self.pitch_rad)
-        rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
-        ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
-        return rz @ ry
-
 
 @dataclass(frozen=True)
 class Terrain:
