@@ -17,9 +17,8 @@ MSG_BUILD := $(CURDIR)/build/msg_defs
 MSG_SOURCES := $(wildcard msg_defs/msg/*.msg) msg_defs/CMakeLists.txt msg_defs/package.xml \
                $(wildcard msg_defs/cmake/*.cmake)
 
-# The paper's eq. (16) with the intended parentheses (as printed, `G !obs` binds only to the
-# second disjunct); the same formula is config/tasks.yaml's phi1.
-PHI1 := ((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs
+# φ1 of config/tasks.yaml, the one source of the paper's tasks; read when `make run` runs, after setup.
+PHI1 = $(shell $(PY) -c "from ltl_planner.tasks import load_tasks; print(load_tasks()['phi1'])")
 RUN_BAG := runs/$(shell date -u +%Y%m%dT%H%M%SZ).mcap
 
 .PHONY: setup run test lint bench clean distclean

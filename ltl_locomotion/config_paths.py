@@ -1,26 +1,11 @@
-"""Where config/ lives: the source tree in development, share/ltl_locomotion/config once installed."""
+"""config/'s files by name: environments and node parameter files (the folder: package_files)."""
 
 from pathlib import Path
 
 from ltl_locomotion.exceptions import ConfigPathError
+from ltl_locomotion.package_files import PACKAGE_NAME, config_directory
 
-PACKAGE_NAME = "ltl_locomotion"
-
-
-def config_directory() -> Path:
-    """Return the config/ folder: the repository's when run from a checkout, else the installed share/."""
-    source_config = Path(__file__).resolve().parent.parent / "config"
-    if source_config.is_dir():
-        return source_config
-    # Installed without the source tree (colcon or a plain pip install): data_files put it here.
-    try:
-        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory  # noqa: PLC0415 (optional: only a ROS install has it)
-    except ImportError:
-        return source_config
-    try:
-        return Path(get_package_share_directory(PACKAGE_NAME)) / "config"
-    except PackageNotFoundError:
-        return source_config
+__all__ = ["PACKAGE_NAME", "config_directory", "node_params_file", "resolve_environment"]
 
 
 def resolve_environment(name_or_path: str) -> Path:

@@ -21,10 +21,10 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
-import yaml
 
 from ltl_locomotion.config_paths import config_directory
 from ltl_locomotion.scenario import Scenario
+from ltl_planner.tasks import load_tasks
 from qp_controller.lip_plan import lip_walking_plan
 from qp_controller.robot_model import load_robot_model, standing_posture
 from qp_controller.step_report import StepEvidence, StepReport, TerrainGeometry, swing_foot_of_phase
@@ -222,7 +222,7 @@ def parse_scenario_name(name: str) -> str | tuple[str, str]:
         raise argparse.ArgumentTypeError(
             f"{name!r}: environment {environment!r} is not in config/environments "
             f"({', '.join(environments)}); fix: use one of them")
-    tasks = yaml.safe_load((config_directory() / "tasks.yaml").read_text())
+    tasks = load_tasks()
     if task not in tasks:
         raise argparse.ArgumentTypeError(
             f"{name!r}: task {task!r} is not in config/tasks.yaml ({', '.join(tasks)}); fix: use one of them")

@@ -1,23 +1,11 @@
-"""Where the planner's YAML files live: config/ of the checkout, or share/ltl_locomotion/config."""
+"""The planner's YAML files by name, in config/ (the folder: ltl_locomotion.package_files)."""
 
 from pathlib import Path
 
+from ltl_locomotion.package_files import config_directory
 from ltl_planner.exceptions import PlannerUsageError
 
-
-def config_directory() -> Path:
-    """The config/ folder: the repository's in a checkout, else the installed share/ (ament)."""
-    source = Path(__file__).resolve().parent.parent / "config"
-    if source.is_dir():
-        return source
-    try:
-        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory  # noqa: PLC0415 (optional: only a ROS install has it)
-    except ImportError:
-        return source
-    try:
-        return Path(get_package_share_directory("ltl_locomotion")) / "config"
-    except PackageNotFoundError:
-        return source
+__all__ = ["config_directory", "resolve"]
 
 
 def resolve(name_or_path, folder: str) -> Path:

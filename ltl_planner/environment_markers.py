@@ -1,6 +1,6 @@
 """/viz/environment markers (terrain, task regions in their colours, obstacles) of an Environment.
 
-Pure builder: no I/O beyond ``load_environment``, which only reads and validates the YAML.
+Pure builder: no I/O.
 """
 
 import math
@@ -41,10 +41,8 @@ _REGION_ALPHA = 0.45
 _REGION_THICKNESS_M = 0.01
 
 
-def load_environment(path):
-    """Load and validate an environment file (``Environment.from_yaml``)."""
-
-    return Environment.from_yaml(path)
+# The environment loader is Environment.from_yaml; this name stays for the nodes that still call it.
+load_environment = Environment.from_yaml
 
 
 def colour_rgb(colour: str) -> tuple:

@@ -13,7 +13,7 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from ltl_locomotion_msgs.msg import ComSample, ComTrajectory, Footstep, FootstepPlan, PlannerStatus
-from ltl_planner.plan_outcome import PlanOutcome
+from ltl_planner.plan_outcome import LEFT, RIGHT, PlanOutcome
 
 WORLD_FRAME_ID = "world"
 # Distinct colours for automaton states q = 0, 1, 2, ... so the CoM path shows task progress.
@@ -27,7 +27,9 @@ _STATE_PALETTE = (
     (0.89, 0.47, 0.76),
     (0.50, 0.50, 0.50),
 )
-_FOOT_COLOURS = {0: (0.1, 0.4, 1.0), 1: (1.0, 0.3, 0.1)}  # LEFT blue, RIGHT red
+_FOOT_COLOURS = {LEFT: (0.1, 0.4, 1.0), RIGHT: (1.0, 0.3, 0.1)}
+# The planner's feet (plan_outcome) as Footstep.msg names them.
+_MESSAGE_FOOT = {LEFT: Footstep.LEFT, RIGHT: Footstep.RIGHT}
 
 
 def state_colour(automaton_state: int, alpha: float = 1.0) -> ColorRGBA:
@@ -75,7 +77,7 @@ def footstep_plan(outcome: PlanOutcome, stamp: Time) -> FootstepPlan:
             Footstep(
                 position=_point(step.position_in_world),
                 heading_rad=float(step.heading_rad),
-                foot=int(step.foot),
+                foot=_MESSAGE_FOOT[int(step.foot)],
                 start_time_s=float(step.start_time_s),
                 switch_time_s=float(step.switch_time_s),
                 end_time_s=float(step.end_time_s),

@@ -17,6 +17,7 @@ REJECTED = "rejected"
 FAILED = "failed"
 PREEMPTED = "preempted"
 
+# The stance feet of a plan; ltl_locomotion_msgs/Footstep's LEFT and RIGHT carry them on /plan/footsteps.
 LEFT = 0
 RIGHT = 1
 

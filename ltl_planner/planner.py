@@ -18,6 +18,7 @@ from ltl_planner.environment import Environment
 from ltl_planner.environment.footholds import Contact, FootholdModel, start_admissible
 from ltl_planner.environment.region_margins import with_task_region_margins
 from ltl_planner.exceptions import PlannerUsageError, UnknownPropositionError
+from ltl_planner.plan_outcome import LEFT, RIGHT
 from ltl_planner.primitives.library import PrimitiveLibrary
 from ltl_planner.primitives.primitive import to_world
 from ltl_planner.rules import KeyframeRules
@@ -42,7 +43,6 @@ ROBOT_REGION_MARGIN_M = 0.15
 # Eq. (18): R = diag(3.33, 0) on u = (delta psi, l), G = 0 on v.
 R_MATRIX = np.diag([3.33, 0.0])
 G_MATRIX = np.zeros((3, 3))
-LEFT, RIGHT = 0, 1
 # Heuristics that add the turning lower bound (search/turn_bound.py) to their distance bound;
 # "levelset_distance" is the same distance bound (max of product and level-set) without it.
 _WITH_TURN = ("levelset",)

@@ -7,11 +7,12 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from ltl_locomotion.package_files import ROBOT_URDF_PATH
 from qp_controller.exceptions import QpControllerError
 from qp_controller.plan import FEET, WalkingPlan
 from sim_bridge.backend import InitialState
 
-DEFAULT_URDF_PATH = Path(__file__).resolve().parent.parent / "config" / "robot" / "biped.urdf"
+DEFAULT_URDF_PATH = ROBOT_URDF_PATH
 FOOT_FRAMES = ("left_foot", "right_foot")
 
 

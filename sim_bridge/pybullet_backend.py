@@ -1,6 +1,6 @@
 """PyBullet implementation of SimBackend: 1 ms fixed step, pure torque control, ground truth out.
 
-Pitfalls handled here (issue 5): the URDF inertias are used as written
+Pitfalls handled here: the URDF inertias are used as written
 (URDF_USE_INERTIA_FROM_FILE); the base inertial origin is zero in the URDF so PyBullet's base pose
 is the base frame; joints are mapped by name because PyBullet also numbers fixed joints; the default
 velocity motors are disabled (VELOCITY_CONTROL, force 0) and TORQUE_CONTROL is re-sent every step;
@@ -13,6 +13,7 @@ import numpy as np
 import pybullet
 from pybullet_utils import bullet_client
 
+from ltl_locomotion.package_files import ROBOT_URDF_PATH
 from sim_bridge.backend import InitialState, SimBackend
 from sim_bridge.contact_parameters import ContactParameters
 from sim_bridge.exceptions import BackendClosedError, RobotModelError
@@ -21,7 +22,7 @@ from sim_bridge.observation import BaseState, FootContact, Observation
 from sim_bridge.terrain import TerrainDescription
 
 #: The URDF shared by PyBullet and Pinocchio.
-DEFAULT_URDF_PATH = Path(__file__).resolve().parent.parent / "config" / "robot" / "biped.urdf"
+DEFAULT_URDF_PATH = ROBOT_URDF_PATH
 FOOT_LINK_NAMES = ("left_foot", "right_foot")
 GRAVITY_M_S2 = 9.81
 
@@ -190,7 +191,7 @@ class PyBulletBackend(SimBackend):
         """For each robot link in ``link_names``, its closest point pair with the terrain boxes when
         within ``max_distance_m`` [m] (pybullet.getClosestPoints; links farther away are left out).
         Only boxes whose bounding box, grown by ``max_distance_m``, overlaps the link's are queried
-        (the broadphase makes a query ~17 µs per nearby box and link instead of one per box).
+        (a broadphase: one query per nearby box and link instead of one per box).
 
         Raises:
             RobotModelError: a name is not a link of the URDF.

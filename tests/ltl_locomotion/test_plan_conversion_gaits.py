@@ -8,6 +8,7 @@ from builtin_interfaces.msg import Time
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_planner import messages
 from ltl_planner.task_solver import TaskSolver
+from ltl_planner.tasks import load_tasks
 from qp_controller.gait.conversion import (
     AS_PLANNED,
     GAITS,
@@ -19,7 +20,7 @@ from qp_controller.gait.conversion import (
     walking_plan_from_messages,
 )
 
-PHI1 = "((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs"
+PHI1 = load_tasks()["phi1"]
 STAMP = Time(sec=1, nanosec=0)
 
 

@@ -8,9 +8,11 @@ import pytest
 from builtin_interfaces.msg import Time
 from visualization_msgs.msg import Marker
 
+from ltl_locomotion_msgs.msg import Footstep
 from ltl_planner import messages
-from ltl_planner.environment_markers import environment_markers, load_environment
-from ltl_planner.plan_outcome import REJECTED, PlanOutcome
+from ltl_planner.environment import Environment
+from ltl_planner.environment_markers import environment_markers
+from ltl_planner.plan_outcome import LEFT, REJECTED, RIGHT, PlanOutcome
 from ltl_planner.task_solver import TaskSolver
 from qp_controller.gait.conversion import ConversionSettings, PlanConversionError, walking_plan_from_messages
 
@@ -52,6 +54,13 @@ def test_footsteps_and_com_keep_the_plan_in_world(outcome):
     assert path.poses[-1].pose.position.x == pytest.approx(com.samples[-1].position.x)
 
 
+def test_footstep_messages_name_the_planners_feet_as_footstep_msg_does(outcome):
+    plan = messages.footstep_plan(outcome, STAMP)
+    assert (Footstep.LEFT, Footstep.RIGHT) == (LEFT, RIGHT)
+    assert [step.foot for step in plan.footsteps] == [int(step.foot) for step in outcome.steps]
+    assert {step.foot for step in plan.footsteps} == {Footstep.LEFT, Footstep.RIGHT}
+
+
 def test_plan_markers_replace_the_previous_plan_and_colour_the_path_by_state(outcome):
     markers = messages.plan_markers(outcome, STAMP).markers
     assert markers[0].action == Marker.DELETEALL
@@ -64,7 +73,7 @@ def test_plan_markers_replace_the_previous_plan_and_colour_the_path_by_state(out
 
 
 def test_environment_markers_show_terrain_obstacles_and_regions_in_their_colours():
-    environment = load_environment(WORLD)
+    environment = Environment.from_yaml(WORLD)
     markers = environment_markers(environment, STAMP).markers
     regions = [m for m in markers if m.ns == "regions"]
     labels = [m.text for m in markers if m.ns == "regions_labels"]

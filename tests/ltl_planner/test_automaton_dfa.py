@@ -17,6 +17,7 @@ from ltl_planner.automaton import (
 )
 from ltl_planner.automaton.guards import cover, guard_text
 from ltl_planner.exceptions import LtlPlannerError
+from ltl_planner.tasks import load_tasks
 
 EQ5 = "F red & F G yellow & G !green"
 
@@ -111,7 +112,7 @@ def test_constants():
 
 
 def test_hoa_is_well_formed():
-    dfa = translate("((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs")
+    dfa = translate(load_tasks()["phi1"])
     hoa = dfa.to_hoa()
     body = hoa.split("--BODY--\n")[1].split("--END--")[0]
     states = re.findall(r"^State: (\d+)", body, flags=re.M)

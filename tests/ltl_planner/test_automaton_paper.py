@@ -6,6 +6,7 @@ every letter of 2^AP, the state bijection, acceptance, sinks and levels.
 """
 
 from ltl_planner.automaton import translate
+from ltl_planner.tasks import load_tasks
 
 EQ5 = "F red & F G yellow & G !green"
 # Eq. 16 as intended: as printed, "(A) | (B) & G !obs" would only avoid
@@ -113,6 +114,10 @@ def test_eq16_as_printed_avoids_obstacles_only_in_second_disjunct():
     # Blue then yellow while standing on an obstacle satisfies the printed formula.
     assert dfa.accepts([{"blue", "obs"}, {"yellow", "obs"}])
     assert not translate(EQ16).accepts([{"blue", "obs"}, {"yellow", "obs"}])
+
+
+def test_the_task_file_holds_eq16_as_intended_and_eq17():
+    assert load_tasks() == {"phi1": EQ16, "phi2": EQ17}
 
 
 def test_eq17():

@@ -9,6 +9,7 @@ from ltl_planner.search.action_grid import ActionGrid
 from ltl_planner.search.foot_grid import FootGrid
 from ltl_planner.search.heuristic import GridHeuristic
 from ltl_planner.search.successors import AutomatonRunner
+from ltl_planner.tasks import load_tasks
 
 ENVS = ("env1", "env3")
 
@@ -55,7 +56,7 @@ def test_heuristic_lookup_equals_value():
 
 
 def test_run_runs_equals_sample_by_sample():
-    dfa = translate("((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs")
+    dfa = translate(load_tasks()["phi1"])
     runner = AutomatonRunner(dfa)
     rng = np.random.default_rng(3)
     for _ in range(300):

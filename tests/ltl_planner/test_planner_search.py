@@ -10,8 +10,9 @@ from ltl_planner.environment import Environment
 from ltl_planner.exceptions import PlannerUsageError, UnknownPropositionError
 from ltl_planner.planner import plan
 from ltl_planner.search.lattice import Lattice
+from ltl_planner.tasks import load_tasks
 
-PHI1 = "((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs"
+PHI1 = load_tasks()["phi1"]
 PHI2 = "F blue & F red & F G yellow & G !obs"
 SMALL = """
     name: small

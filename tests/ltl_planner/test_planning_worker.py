@@ -8,6 +8,7 @@ import pytest
 
 from ltl_planner.environment import Environment
 from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
+from ltl_planner.tasks import load_tasks
 
 ENVIRONMENTS = Path(__file__).resolve().parents[2] / "config" / "environments"
 
@@ -115,7 +116,7 @@ def test_a_job_from_a_step_boundary_plans_from_there_on_its_foot():
 def test_body_clearance_keeps_the_plan_that_far_from_obstacles():
     env = Environment.from_yaml(ENVIRONMENTS / "env1.yaml")
     assert env.robot.clearance_m == 0.1
-    task = "((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs"
+    task = load_tasks()["phi1"]
     nearest = {}
     for clearance in (0.0, 0.2):
         outcomes = _Outcomes()

@@ -28,7 +28,7 @@ def test_a_convex_polygon_is_offset_edge_by_edge_whatever_its_orientation(vertic
 
 def test_regions_move_by_the_signs_their_proposition_occurs_with():
     env = Environment.from_yaml("config/environments/env1.yaml")
-    polarities = proposition_polarities("((F blue & F G yellow & G !red) | (F red & F G yellow & G !blue)) & G !obs")
+    polarities = proposition_polarities(load_tasks()["phi1"])
     assert polarities == {"blue": {True, False}, "red": {True, False}, "yellow": {True}, "obs": {False}}
     moved = {region.name or region.prop + str(i): region for i, region in
              enumerate(with_task_region_margins(env, polarities, 0.15).regions)}

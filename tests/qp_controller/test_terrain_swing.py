@@ -2,13 +2,13 @@
 
 import numpy as np
 import pytest
-import yaml
 
-from ltl_locomotion.config_paths import config_directory, resolve_environment
+from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.walk import build_scenario
 from ltl_planner.environment import Environment
 from ltl_planner.environment.footholds import FootholdModel
 from ltl_planner.planner import plan
+from ltl_planner.tasks import load_tasks
 from qp_controller.controller_config import FOOT_RADIUS_M, ControllerConfig
 from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotFootholds, model_paced_plan
 from qp_controller.gait.step_swing import StepSwing
@@ -114,7 +114,7 @@ def test_every_swing_of_the_shipped_walks_clears_the_terrain(name):
                          [("env1", "phi1"), ("env1", "phi2"), ("env2", "phi1"), ("env3", "phi1")])
 def test_every_swing_and_foothold_of_the_shipped_tasks_planned_for_the_robots_feet_clears(environment_name, task):
     environment = Environment.from_yaml(resolve_environment(environment_name))
-    formula = yaml.safe_load((config_directory() / "tasks.yaml").read_text())[task]
+    formula = load_tasks()[task]
     result = plan(environment, formula, scenario="scn1", timeout_s=120.0, footholds=FootholdModel())
     assert result.status == "succeeded", result.reason
     footholds = RobotFootholds(environment, FootholdModel())
