@@ -1,9 +1,8 @@
 """A lean WaitSet + take loop over a node's subscriptions, for the 1 kHz lockstep path.
 
-Measured while scoping issue 6, two rclpy processes ping-ponging reach 1.3-3.5 kHz with
-``spin_once`` but 3.1-4.4 kHz with a WaitSet and ``take_message``: no callback objects, tasks or
-futures per message. The subscriptions are created with a no-op callback and never given to an
-executor; this loop is the only reader.
+A WaitSet and ``take_message`` make no callback objects, tasks or futures per message, so two
+processes ping-pong faster than with ``spin_once`` (docs/graph.md, "Lockstep"). The subscriptions
+are created with a no-op callback and never given to an executor; this loop is the only reader.
 """
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy

@@ -1,5 +1,5 @@
 """``python -m ltl_locomotion.walk_bench [--runs N] [--tasks env1:phi1,...] [--timeout SIM_S] [--json]``:
-the acceptance benchmark of issue 12 — whole tasks walked through the real graph.
+the acceptance benchmark — whole tasks walked through the real graph.
 
 Each run is ``ltl_launch --env E --task T --record BAG --until-done --timeout S`` (a subprocess of
 the virtual environment's bin folder, one at a time); its bag is then read offline (ltl_report's

@@ -1,4 +1,4 @@
-"""The walking controller's configuration: gains, timing, limits (issue 13: one concept per file).
+"""The walking controller's configuration: gains, timing, limits (one concept per file).
 
 Pure data; qp_controller.walking_controller and the offline checks (qp_controller.gait) read it.
 """
@@ -19,9 +19,8 @@ class ControllerConfig:
     """Gains [1/s^2, 1/s], timing and limits of the walking controller."""
 
     weights: QpWeights = field(default_factory=QpWeights)
-    # No wall-clock guard: a result must not depend on how busy the machine is (iteration caps only,
-    # SolverSettings' 25 x 10, sized from every QP of flat10, stairs4 and turns30 walks; the old override of
-    # 300 outer iterations let one infeasible tick run 6300 inner iterations).
+    # No wall-clock guard: a result must not depend on how busy the machine is (SolverSettings'
+    # iteration caps bound a solve; docs/faults_control.md, "Solver settings").
     solver: SolverSettings = field(default_factory=lambda: SolverSettings(wall_clock_guard_s=float("inf")))
     placement: PlacementLimits = field(default_factory=PlacementLimits)
     stop_ticks: int = 10

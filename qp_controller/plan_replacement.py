@@ -1,4 +1,4 @@
-"""Switching to a new plan mid-walk, at a step boundary (issue 7: task preempted mid-walk).
+"""Switching to a new plan mid-walk, at a step boundary (a task preempted mid-walk).
 
 ``WalkingController.replace_plan(plan)`` queues ``plan``; the controller keeps walking the current
 plan until the next touchdown of ``plan.footsteps[1].foot`` (the new plan's stance foot), or the

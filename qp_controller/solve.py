@@ -63,27 +63,13 @@ def translate_status(status: object) -> str:
 @dataclass(frozen=True)
 class SolverSettings:
     """eps_abs / eps_rel: ProxQP's KKT tolerances [-]; eps_primal_infeasibility: ProxQP's
-    eps_primal_inf [-], lowered from its default 1e-4 because with 1e-4 a warm start wrongly
-    reported "primal infeasible" on ~1 % of walking ticks (26 of 2856 on flat10), each then
-    re-solved cold for ~0.5 ms; with 1e-6 none did, and solutions moved by at most 3.5e-4
-    (solver-tolerance level, all within eps_abs). (Raising it does not make ProxQP prove the
-    injected infeasible problems: measured for 1e-6 ... 1e-1, docs/faults_control.md.)
-    max_iterations caps ProxQP's outer loop and max_inner_iterations each inner loop (module
-    docstring); wall_clock_guard_s: a solve slower than this is flagged ``over_time_budget`` in
-    the solution (reported, never rejected) [s]; precheck: run check_problem before ProxQP (False
-    only to measure what ProxQP does on its own).
-
-    The caps (25, 10) are sized from the iteration counts of every QP of flat10 (5101), stairs4
-    (4701) and turns30 (13,100, three runs) walks: 99 % needed at most 3-4 outer iterations; the
-    most any flat10/stairs4 QP needed was 8 (the first lift-off at t = 0.51 s, and the cold
-    retries), but turns30 needed 9-13 at one tick in some runs (the walk's tiny run-to-run
-    differences decide which), and with a cap of 12 that tick failed once (one safe-command tick).
-    25 leaves ~2x margin over 13; inner caps of 6 and even 3 still solved every flat10/stairs4 QP.
-    A cap below 8 is not an option: with 6 the solve at the first lift-off failed, and since a
-    failure drops the warm start, every later solve failed too (4600 of 5101). With these caps one
-    attempt is at most 25 * 11 = 275 inner iterations (formerly 15 * 21 = 315, and 300 * 21 = 6300
-    under the walking controller's old override); measured worst case with the pre-check off
-    (crossed bounds on every row, every inner loop at its cap): docs/faults_control.md.
+    eps_primal_inf [-], below its default 1e-4, at which warm starts wrongly report "primal
+    infeasible" on some walking ticks. max_iterations caps ProxQP's outer loop and
+    max_inner_iterations each inner loop (module docstring), sized with a margin over the most
+    iterations a walk's QP needs; wall_clock_guard_s: a solve slower than this is flagged
+    ``over_time_budget`` in the solution (reported, never rejected) [s]; precheck: run
+    check_problem before ProxQP (False only to measure what ProxQP does on its own). The
+    measurements behind these values: docs/faults_control.md, "Solver settings".
     """
 
     eps_abs: float = 1e-6

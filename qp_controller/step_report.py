@@ -1,4 +1,4 @@
-"""Evidence of each robot step (issue 12, item 5): where it was planned and where it landed, how far
+"""Evidence of each robot step: where it was planned and where it landed, how far
 both feet stand from the nearest terrain edge, how low the swing came to the terrain and the DCM
 error at touchdown. Pure: no ROS, no simulator.
 

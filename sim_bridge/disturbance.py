@@ -1,4 +1,4 @@
-"""External pushes on the base: an explicit *test disturbance* (issue 7), never stabilisation.
+"""External pushes on the base: an explicit *test disturbance*, never stabilisation.
 
 A push is an impulse J [N s] in the world frame, applied as a constant force F = J / T on the
 base's centre of mass (its origin) for T = ``duration_s`` (default 0.1 s = 100 ticks of 1 ms),

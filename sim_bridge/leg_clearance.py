@@ -1,7 +1,7 @@
-"""Closest leg–terrain distance from the simulator, sampled cheaply every tick (issue 12, item 5).
+"""Closest leg–terrain distance from the simulator, sampled cheaply every tick.
 
-A PyBullet closest-point query of the four leg links against the terrain costs 50-150 µs, as much
-as a third of the physics step, so ``LegClearanceMonitor`` does not query every tick: after a
+A PyBullet closest-point query of the four leg links against the terrain costs a large part of
+a physics step (docs/robot_and_control.md), so ``LegClearanceMonitor`` does not query every tick: after a
 query that found the legs ``d`` from the terrain it waits as many ticks as a leg moving at
 ``max_leg_speed_m_s`` needs to close ``d - resolution_m``. The minimum it reports is therefore at
 most ``resolution_m`` above the true one while no leg moves faster than that speed.

@@ -13,8 +13,8 @@ from ltl_planner.automaton.exceptions import TranslationLimitError
 
 CHECK_STRIDE = 256
 """Units of work (characters, nodes, BDD steps) between two clock reads in the hot loops:
-well under 1 ms of Python on a quiet machine (a clock read costs about 0.1 us, so
-the checks cost < 0.1 %); reading it every unit would cost more than the unit."""
+far below the time bound's resolution, and rare enough that the clock reads cost next to
+nothing; reading it every unit would cost more than the unit."""
 
 
 @dataclass

@@ -35,8 +35,8 @@ BDD canonicity identifies equal Boolean functions, not equal languages:
 a U b, the same obligation.  Every state is therefore conjoined with the
 valid clauses ``!Y_f | Y_g`` for the obligation pairs with f => g
 (:mod:`ltl_planner.automaton.implication`), which makes such states one BDD;
-on nested U/R formulas this cuts the explored states several-fold (a complete
-depth-5 U/R tree: 1205 -> 192, minimal 86).  Minimisation (minimize.py) then
+on nested U/R formulas this cuts the explored states several-fold
+(docs/automaton.md).  Minimisation (minimize.py) then
 merges whatever language-equivalent states remain.
 """
 
@@ -89,9 +89,8 @@ class Progression:
                 obligations[child.id] = child
             elif node.kind in (UNTIL, RELEASE):
                 obligations[node.id] = node
-        # Inner obligations (smaller ids) nearer the BDD root.  Chosen by
-        # measurement: on the nine complete depth-6 U/R trees of the benchmark
-        # this order took 17 s of CPU in total, outer-first took 29 s.
+        # Inner obligations (smaller ids) nearer the BDD root: the faster order
+        # on the benchmark's nested formulas (docs/automaton.md).
         self._var_of = {}
         for offset, node_id in enumerate(sorted(obligations)):
             self._var_of[node_id] = self.nonempty_var + 1 + offset

@@ -1,4 +1,4 @@
-"""MONA / ltlf2dfa as a reference translator for the benchmark (issue 3; not a dependency).
+"""MONA / ltlf2dfa as a reference translator for the benchmark (not a dependency).
 
 ltlf2dfa (PyPI) encodes an LTLf formula in MONA's monadic second-order logic
 over finite strings, and MONA (Debian package ``mona``) builds the minimal DFA.
@@ -203,9 +203,8 @@ def mona_translate(formula: str, propositions: tuple, timeout_s: float = 300.0) 
         children_before = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
             # Same flags as ltlf2dfa's own invocation.  The cap through prlimit(1)
-            # where it exists: a preexec_fn forces a full fork of this (large)
-            # process, whose page-table teardown at exec was charged to the child
-            # and read as 100 ms of MONA's CPU on trivial formulas.
+            # where it exists: a preexec_fn forces a full fork of this large
+            # process, whose teardown would be charged to MONA's CPU time.
             command = ["mona", "-q", "-u", "-w", path]
             prlimit = shutil.which("prlimit")
             if prlimit is not None:

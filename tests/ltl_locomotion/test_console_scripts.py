@@ -1,4 +1,4 @@
-"""Every command README.md shows runs from the venv's bin/ as a user types it (issue 11).
+"""Every command README.md shows runs from the venv's bin/ as a user types it.
 
 The commands are read from README.md itself (its indented code blocks and `inline code`) and from
 the Makefile's recipes, so the documentation, the Makefile and setup.py's entry points cannot drift

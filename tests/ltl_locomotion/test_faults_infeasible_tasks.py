@@ -1,4 +1,4 @@
-"""Tasks over known propositions that no plan satisfies are `infeasible`, quickly, with the reason (issue 7).
+"""Tasks over known propositions that no plan satisfies are `infeasible`, quickly, with the reason.
 
 Over real DDS to a planner_node process on config/environments/test_enclosed.yaml, where the only
 red region is inside a closed ring of walls: `F red` is satisfiable only through an obstacle.

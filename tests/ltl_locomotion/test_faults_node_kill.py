@@ -1,4 +1,4 @@
-"""SIGKILL each node in turn during a recorded run (issue 7).
+"""SIGKILL each node in turn during a recorded run.
 
 The launcher notices within 2 s, stops the rest cleanly, names the dead node and its exit code,
 exits non-zero, and the bag written so far is readable: finalised when the recorder survives, its

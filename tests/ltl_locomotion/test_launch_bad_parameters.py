@@ -1,4 +1,4 @@
-"""Each node started on a bad ROS parameter file exits 2 naming file, key and fix, before it starts (issue 7)."""
+"""Each node started on a bad ROS parameter file exits 2 naming file, key and fix, before it starts."""
 
 import subprocess
 import sys

@@ -39,7 +39,7 @@ def test_killing_a_node_makes_the_launcher_exit_non_zero_naming_it():
         process.wait_for_line(PLANNER_READY, timeout_s=30)
         killed_at = time.monotonic()
         os.kill(pid, signal.SIGKILL)
-        # Issue 7: the launcher notices a dead node within 2 s.
+        # The launcher notices a dead node within 2 s.
         process.wait_for_line(r"required node task_monitor died", timeout_s=2.0)
         detection_s = time.monotonic() - killed_at
         code = process.wait(timeout_s=60)

@@ -1,4 +1,4 @@
-"""A task preempted mid-walk through the real graph (issue 7; docs/preemption.md).
+"""A task preempted mid-walk through the real graph (docs/preemption.md).
 
 Real processes (ltl_launch: planner_node, sim_node on PyBullet DIRECT, controller_node, task_monitor,
 recorder), real DDS on a private domain. Task 1 walks straight at red and on to yellow; after its

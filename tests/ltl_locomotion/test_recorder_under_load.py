@@ -1,4 +1,4 @@
-"""The recorder keeps every 1 kHz tick while the machine is busy (issue 11).
+"""The recorder keeps every 1 kHz tick while the machine is busy.
 
 The whole graph on test_small walks and stands for 10 s of simulated time (10,000 lockstep ticks)
 with the recorder on, while two CPU-bound hog processes compete for the two cores. Every tick

@@ -1,4 +1,4 @@
-"""Closed-loop walking in real PyBullet (DIRECT) with the real QP controller (issue 5 (a), (b))."""
+"""Closed-loop walking in real PyBullet (DIRECT) with the real QP controller."""
 
 import argparse
 

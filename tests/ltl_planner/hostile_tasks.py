@@ -1,4 +1,4 @@
-"""A seeded, deterministic generator of hostile /task strings (issue 7), grouped by class.
+"""A seeded, deterministic generator of hostile /task strings, grouped by class.
 
 Each class comes with the substring every rejection message of that class must contain, so the
 tests check message text per class. Classes whose tasks are valid LTL over the environment's

@@ -1,4 +1,4 @@
-"""Bad environment and parameter files are rejected at load with file, key and fix (issue 7);
+"""Bad environment and parameter files are rejected at load with file, key and fix;
 a node given one exits non-zero with that message, and the launcher names the dead node."""
 
 import copy

@@ -1,4 +1,4 @@
-"""1,000 hostile /task strings to a real planner_node process over real DDS (issue 7).
+"""1,000 hostile /task strings to a real planner_node process over real DDS.
 
 Tasks go one after the other as fast as the planner answers (the next is sent when the previous
 one's final status arrives, so none is preempted and every answer is the planner's own verdict).

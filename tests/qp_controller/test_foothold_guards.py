@@ -1,4 +1,4 @@
-"""Guards that keep a near miss from becoming a fall (issue 12 item 3)."""
+"""Guards that keep a near miss from becoming a fall."""
 
 import numpy as np
 import pytest
