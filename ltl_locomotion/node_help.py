@@ -2,8 +2,9 @@
 
 A node's command line belongs to rclpy (``--ros-args ...``), which ignores ``--help`` and starts
 the node; a user who types ``planner_node --help`` expects to read how to run it instead. The
-parameters are listed from the node's ROS parameter file (config/params/NODE.yaml), the one place
-their defaults and units are written, with the comment above each entry.
+parameters are listed from the node's ROS parameter file (config/params/NODE.yaml), where their
+units and meaning are written, with the comment above each entry; its values are the node's declared
+defaults (its defaults dataclass, checked by tests/ltl_locomotion/test_parameter_defaults.py).
 """
 
 import sys

@@ -2,9 +2,15 @@
 
 rclpy raises its own InvalidParameterTypeException with no file and no fix; a node started on a
 half-valid parameter file must instead exit non-zero with a message the user can act on.
+
+Defaults: each node keeps its parameters' defaults in one frozen dataclass (``SimNodeDefaults`` in
+sim_node.py, ...) and declares each parameter with ``declare_default``, which reads the default
+from it; config/params/NODE.yaml writes the same values with their comments (what ``NODE --help``
+prints), and tests/ltl_locomotion/test_parameter_defaults.py fails when the two disagree.
 """
 
 import sys
+from dataclasses import fields
 
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
@@ -41,6 +47,18 @@ def declare(node: Node, name: str, default, fix: str, rule=None, rule_text: str 
     if rule is not None and not rule(value):
         raise ParameterConfigError(node.get_name(), name, f"{expected} {rule_text}", value, params_files(), fix)
     return value
+
+
+def declare_default(node: Node, defaults, name: str, fix: str, rule=None, rule_text: str = ""):
+    """``declare`` with the default of field ``name`` of the node's defaults dataclass.
+
+    Raises:
+        ParameterConfigError: wrong type, or ``rule(value)`` is False.
+        AttributeError: ``name`` is no field of ``defaults`` (a parameter without a default in the table).
+    """
+    if name not in {f.name for f in fields(defaults)}:
+        raise AttributeError(f"{type(defaults).__name__} has no field {name!r}: add the parameter's default there")
+    return declare(node, name, getattr(defaults, name), fix, rule, rule_text)
 
 
 def _has_type(value, wanted: type) -> bool:

@@ -19,24 +19,22 @@ clock) is ignored and the task is planned from the environment's start pose.
 
 import sys
 import threading
-from dataclasses import fields
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import rclpy
-from nav_msgs.msg import Path as PathMsg
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
-from visualization_msgs.msg import MarkerArray
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import config_directory, resolve_environment
 from ltl_locomotion.exceptions import ConfigPathError, LtlLocomotionError, ParameterConfigError
 from ltl_locomotion.node_help import exit_if_help_requested
-from ltl_locomotion.parameters_node import declare, params_files
+from ltl_locomotion.parameters_node import declare, declare_default, params_files
 from ltl_locomotion.stop_signals import install_stop_handlers
-from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, PlannerStatus, StepBoundary
+from ltl_locomotion_msgs.msg import StepBoundary
 from ltl_planner import messages
 from ltl_planner.environment.footholds import DEFAULT_FOOTHOLD_MODEL, FOOTHOLD_FIELD_RULES, FootholdModel
 from ltl_planner.environment_markers import environment_markers, load_environment
@@ -45,18 +43,29 @@ from ltl_planner.plan_outcome import FAILED, PLANNING, PREEMPTED, REJECTED, SUCC
 from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
 from qp_controller.gait.conversion import start_contact_xy
 
-LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Status keeps a history of 100: a burst of tasks (each answered twice) must not overwrite statuses a
-# reliable reader has not acknowledged yet, and a late `ltl_send_task` still sees its task's states.
-STATUS_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Every task sent is kept until the executor takes it (a burst while the machine is busy once
-# overflowed a history of 100 and lost 234 of 1,000 tasks without a status); tasks are short-lived,
-# and each one is preempted by the next, so the backlog drains as fast as it is read.
-TASK_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
 TIMEOUT_CHECK_PERIOD_S = 0.1
 # How often the executor loop looks at the stop flag set by SIGINT/SIGTERM [s].
 STOP_POLL_PERIOD_S = 0.1
+
+
+@dataclass(frozen=True)
+class PlannerNodeDefaults:
+    """planner_node's parameter defaults; config/params/planner_node.yaml says what each one means, with the
+    same values. The ``footholds.*`` defaults are FootholdModel's (``_declare_footholds``)."""
+
+    environment: str = "env1"
+    scenario: str = "scn1"
+    heuristic: str = "levelset"
+    timeout_s: float = 60.0
+    max_task_chars: int = 65536
+    worker_memory_limit_mb: int = 4096
+    com_path_stride: int = 10
+    late_plan_margin_s: float = 0.02
+    max_late_replans: int = 3
+    plan_footholds: bool = True
+
+
+DEFAULTS = PlannerNodeDefaults()
 
 
 def _scenario_exists(scenario: str) -> bool:
@@ -70,9 +79,9 @@ def _declare_footholds(node, declare):
     with ``footholds: {level_margin_m: 0.08}``. Each value is checked against its range at start.
     """
 
-    enabled = declare(node, "plan_footholds", True,
-                      "true (plan the robot's feet, ltl_planner/environment/footholds.py) or false (the "
-                      "paper's contact point, as Table I)")
+    enabled = declare_default(node, DEFAULTS, "plan_footholds",
+                              "true (plan the robot's feet, ltl_planner/environment/footholds.py) or false (the "
+                              "paper's contact point, as Table I)")
     values = {}
     for f in fields(FootholdModel):
         expected, lo, hi, hint = FOOTHOLD_FIELD_RULES[f.name]
@@ -90,25 +99,27 @@ class PlannerNode(Node):
         # Not at the top: the planner loads scipy (~2 s), and main installs the stop handlers first.
         from ltl_planner.planner import HEURISTICS  # noqa: PLC0415 (start-up: after the stop handlers)
 
-        environment_name = declare(self, "environment", "env1", "a name in config/environments or a YAML path")
-        scenario = declare(self, "scenario", "scn1", "scn1, scn2 or a keyframe rule file path",
-                           rule=_scenario_exists, rule_text="naming a file in config/keyframe_rules or a path")
-        heuristic = declare(self, "heuristic", "levelset", f"one of {', '.join(HEURISTICS)}",
-                            rule=lambda value: value in HEURISTICS, rule_text=f"in {list(HEURISTICS)}")
-        self._timeout_s = declare(self, "timeout_s", 60.0, "a wall-clock bound in seconds such as 60.0",
-                                  rule=lambda value: value > 0.0, rule_text="> 0")
-        self._max_task_chars = declare(self, "max_task_chars", 65536, "a positive number of characters",
-                                       rule=lambda value: value > 0, rule_text="> 0")
-        memory_limit_mb = declare(self, "worker_memory_limit_mb", 2048, "MiB of address space, 0 for no cap",
-                                  rule=lambda value: value >= 0, rule_text=">= 0")
-        self._com_path_stride = declare(self, "com_path_stride", 10, "every n-th CoM sample, n >= 1",
-                                        rule=lambda value: value >= 1, rule_text=">= 1")
-        self._late_margin_s = declare(self, "late_plan_margin_s", 0.02,
-                                      "simulation seconds such as 0.02", rule=lambda value: value >= 0.0,
-                                      rule_text=">= 0")
+        environment_name = declare_default(self, DEFAULTS, "environment",
+                                           "a name in config/environments or a YAML path")
+        scenario = declare_default(self, DEFAULTS, "scenario", "scn1, scn2 or a keyframe rule file path",
+                                   rule=_scenario_exists, rule_text="naming a file in config/keyframe_rules or a path")
+        heuristic = declare_default(self, DEFAULTS, "heuristic", f"one of {', '.join(HEURISTICS)}",
+                                    rule=lambda value: value in HEURISTICS, rule_text=f"in {list(HEURISTICS)}")
+        self._timeout_s = declare_default(self, DEFAULTS, "timeout_s", "a wall-clock bound in seconds such as 60.0",
+                                          rule=lambda value: value > 0.0, rule_text="> 0")
+        self._max_task_chars = declare_default(self, DEFAULTS, "max_task_chars", "a positive number of characters",
+                                               rule=lambda value: value > 0, rule_text="> 0")
+        memory_limit_mb = declare_default(self, DEFAULTS, "worker_memory_limit_mb",
+                                          "MiB of address space, 0 for no cap",
+                                          rule=lambda value: value >= 0, rule_text=">= 0")
+        self._com_path_stride = declare_default(self, DEFAULTS, "com_path_stride", "every n-th CoM sample, n >= 1",
+                                                rule=lambda value: value >= 1, rule_text=">= 1")
+        self._late_margin_s = declare_default(self, DEFAULTS, "late_plan_margin_s",
+                                              "simulation seconds such as 0.02", rule=lambda value: value >= 0.0,
+                                              rule_text=">= 0")
         footholds = _declare_footholds(self, declare)
-        self._max_replans = declare(self, "max_late_replans", 3, "a number of re-plans such as 3",
-                                    rule=lambda value: value >= 0, rule_text=">= 0")
+        self._max_replans = declare_default(self, DEFAULTS, "max_late_replans", "a number of re-plans such as 3",
+                                            rule=lambda value: value >= 0, rule_text=">= 0")
 
         try:
             environment_path = resolve_environment(environment_name)
@@ -121,17 +132,18 @@ class PlannerNode(Node):
         # Loaded here too, not only in the worker: a half-valid world stops the node at start.
         self._environment = load_environment(environment_path)
 
-        self._status_publisher = self.create_publisher(PlannerStatus, "/planner/status", STATUS_QOS)
-        self._footsteps_publisher = self.create_publisher(FootstepPlan, "/plan/footsteps", LATCHED_QOS)
-        self._com_publisher = self.create_publisher(ComTrajectory, "/plan/com_trajectory", LATCHED_QOS)
-        self._path_publisher = self.create_publisher(PathMsg, "/plan/com_path", LATCHED_QOS)
-        self._environment_markers_publisher = self.create_publisher(MarkerArray, "/viz/environment", LATCHED_QOS)
-        self._plan_markers_publisher = self.create_publisher(MarkerArray, "/viz/plan", LATCHED_QOS)
+        publisher = lambda topic: self.create_publisher(topic.message_type, topic.name, topic.qos)  # noqa: E731
+        self._status_publisher = publisher(graph.PLANNER_STATUS)
+        self._footsteps_publisher = publisher(graph.PLAN_FOOTSTEPS)
+        self._com_publisher = publisher(graph.PLAN_COM_TRAJECTORY)
+        self._path_publisher = publisher(graph.PLAN_COM_PATH)
+        self._environment_markers_publisher = publisher(graph.VIZ_ENVIRONMENT)
+        self._plan_markers_publisher = publisher(graph.VIZ_PLAN)
         self._environment_markers_publisher.publish(
             environment_markers(self._environment, self.get_clock().now().to_msg())
         )
         # Latched, so a bag of the run names its world and `ltl_report` needs no --env.
-        self._environment_publisher = self.create_publisher(String, "/planner/environment", LATCHED_QOS)
+        self._environment_publisher = publisher(graph.PLANNER_ENVIRONMENT)
         self._environment_publisher.publish(
             String(data=messages.environment_description(self._environment.name, str(environment_path)))
         )
@@ -152,13 +164,14 @@ class PlannerNode(Node):
             ),
             self._on_outcome,
         )
-        # Reliable, volatile like the default QoS of `ros2 topic pub` (compatible with it); KEEP_ALL
-        # rides out a burst while the executor catches up instead of silently keeping the last few.
-        self.create_subscription(String, "/task", self._on_task, TASK_QOS)
+        # graph.TASK_QOS: KEEP_ALL rides out a burst while the executor catches up instead of silently
+        # keeping the last few.
+        self.create_subscription(graph.TASK.message_type, graph.TASK.name, self._on_task, graph.TASK.qos)
         self._step_boundary = None
-        self.create_subscription(StepBoundary, "/controller/step_boundary", self._on_step_boundary, LATCHED_QOS)
+        boundary = graph.CONTROLLER_STEP_BOUNDARY
+        self.create_subscription(boundary.message_type, boundary.name, self._on_step_boundary, boundary.qos)
         self.create_timer(TIMEOUT_CHECK_PERIOD_S, self._worker.check_timeout)
-        self.get_logger().info(f"planning in {environment_path}; waiting for tasks on /task")
+        self.get_logger().info(f"planning in {environment_path}; waiting for tasks on {graph.TASK.name}")
 
     def _now(self):
         return self.get_clock().now().to_msg()

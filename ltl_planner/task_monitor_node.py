@@ -11,26 +11,36 @@ executor would cost a large share of a core that the lockstep needs.
 
 import sys
 import threading
+from dataclasses import dataclass
 
 import rclpy
-from geometry_msgs.msg import PointStamped
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.node_main import run_take_loop_node
-from ltl_locomotion.parameters_node import declare
+from ltl_locomotion.parameters_node import declare_default
 from ltl_locomotion.take_loop_node import TakeLoop
-from ltl_locomotion_msgs.msg import ControllerDiagnostics, FootstepPlan, TaskProgress
+from ltl_locomotion_msgs.msg import FootstepPlan, TaskProgress
 from ltl_planner.automaton import AutomatonError, translate
 from ltl_planner.environment_markers import load_environment
 from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.monitor import PENDING, TaskMonitor
 
-LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-STREAM_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 WAIT_TIMEOUT_S = 0.1
+
+
+@dataclass(frozen=True)
+class TaskMonitorDefaults:
+    """task_monitor's parameter defaults; config/params/task_monitor.yaml says what each one means, with the
+    same values."""
+
+    environment: str = "env1"
+    sample_stride: int = 10
+
+
+DEFAULTS = TaskMonitorDefaults()
 
 
 class TaskMonitorNode(Node):
@@ -40,19 +50,20 @@ class TaskMonitorNode(Node):
         super().__init__("task_monitor")
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
-        declare(self, "environment", "env1", "a name in config/environments or a YAML path")
-        declare(self, "sample_stride", 10, "every n-th CoM sample, n >= 1", rule=lambda value: value >= 1,
-                rule_text=">= 1")
+        declare_default(self, DEFAULTS, "environment", "a name in config/environments or a YAML path")
+        declare_default(self, DEFAULTS, "sample_stride", "every n-th CoM sample, n >= 1",
+                        rule=lambda value: value >= 1, rule_text=">= 1")
 
         self._environment = load_environment(resolve_environment(str(self.get_parameter("environment").value)))
         self._sample_stride = max(1, int(self.get_parameter("sample_stride").value))
-        self._progress_publisher = self.create_publisher(TaskProgress, "/task/progress", 10)
-        self._plan_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", lambda _m: None,
-                                                           LATCHED_QOS)
-        self._com_subscription = self.create_subscription(PointStamped, "/sim/com", lambda _m: None, STREAM_QOS)
-        self._diagnostics_subscription = self.create_subscription(
-            ControllerDiagnostics, "/controller/diagnostics", lambda _m: None, STREAM_QOS
-        )
+        self._progress_publisher = self.create_publisher(graph.TASK_PROGRESS.message_type, graph.TASK_PROGRESS.name,
+                                                         graph.TASK_PROGRESS.qos)
+        subscription = lambda topic, qos: self.create_subscription(  # noqa: E731
+            topic.message_type, topic.name, lambda _m: None, qos)
+        self._plan_subscription = subscription(graph.PLAN_FOOTSTEPS, graph.PLAN_FOOTSTEPS.qos)
+        # A deep history for the 1 kHz streams: the take loop reads them in bursts.
+        self._com_subscription = subscription(graph.SIM_COM, graph.STREAM_QOS)
+        self._diagnostics_subscription = subscription(graph.CONTROLLER_DIAGNOSTICS, graph.STREAM_QOS)
         self._take_loop = TakeLoop(self, [self._plan_subscription, self._com_subscription,
                                           self._diagnostics_subscription])
         self._monitor = None
@@ -92,7 +103,7 @@ class TaskMonitorNode(Node):
         )
         if self._last_stamp is not None:
             message.header.stamp = self._last_stamp
-        message.header.frame_id = "world"
+        message.header.frame_id = graph.WORLD_FRAME_ID
         self._progress_publisher.publish(message)
 
     def run(self) -> None:

@@ -1,7 +1,8 @@
 """``controller_node``: the QP walking controller of eq. (15) as a ROS node, in lockstep with sim_node.
 
 Per tick k it takes /joint_states, /sim/odom, /sim/com and the two foot contact wrenches
-(/sim/contacts/left_foot, /sim/contacts/right_foot) stamped k, runs WalkingController.compute, and
+(/sim/contacts/left_foot, /sim/contacts/right_foot) stamped k, decodes them into an Observation
+(sim_bridge.observation_messages, the codec sim_node encodes with), runs WalkingController.compute, and
 publishes /controller/effort (sensor_msgs/JointState with efforts [N m]; header.stamp = tick k,
 the tick it answers) and /controller/diagnostics (ltl_locomotion_msgs/ControllerDiagnostics).
 The plan comes from /plan/footsteps + /plan/com_trajectory (latched); the controller answers no
@@ -31,29 +32,22 @@ executor's per-message overhead would eat the tick.
 
 import sys
 import threading
+from dataclasses import dataclass
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import Point, PointStamped, Vector3, WrenchStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import Point, Vector3
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.node_main import run_take_loop_node
-from ltl_locomotion.parameters_node import declare
+from ltl_locomotion.parameters_node import declare_default
 from ltl_locomotion.take_loop_node import TakeLoop
-from ltl_locomotion_msgs.msg import (
-    ComTrajectory,
-    ControllerDiagnostics,
-    FootstepPlan,
-    SimDiagnostics,
-    StepBoundary,
-    StepReport,
-)
+from ltl_locomotion_msgs.msg import ControllerDiagnostics, StepBoundary
 from ltl_planner.environment.environment import Environment
 from ltl_planner.exceptions import LtlPlannerError
 from qp_controller.exceptions import PlanError, QpControllerError
@@ -72,14 +66,11 @@ from qp_controller.gait.conversion import (
 )
 from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotFootholds
 from qp_controller.robot_model import load_robot_model
-from qp_controller.step_report_node import STEP_REPORT_QOS, STEP_REPORT_TOPIC, NodeStepEvidence, step_report_message
+from qp_controller.step_report_node import NodeStepEvidence, step_report_message
 from qp_controller.walking_controller import ControllerConfig, WalkingController
-from sim_bridge.observation import BaseState, FootContact, Observation
+from sim_bridge.observation_messages import observation_from_messages, stamp_ns
 
-LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 WAIT_TIMEOUT_S = 0.1
-FEET = ("left_foot", "right_foot")
 # A later plan is walked only if its initial contacts are this close to the feet [m].
 PLAN_START_TOLERANCE_M = 0.15
 # A plan starts at a published step boundary when its p_0 foot is this close to the boundary's
@@ -92,56 +83,20 @@ BOUNDARY_REPUBLISH_M = 0.01
 # The boundary is predicted every this many ticks (40-110 us each measured under load, against a
 # 0.66 ms tick: every tick would cost the lockstep 6-17 %) [-].
 BOUNDARY_PERIOD_TICKS = 10
-# A foot touches the ground when its contact wrench carries more than this normal force [N].
-CONTACT_FORCE_THRESHOLD_N = 1e-6
 
 
-def _stamp_ns(header) -> int:
-    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+@dataclass(frozen=True)
+class ControllerNodeDefaults:
+    """controller_node's parameter defaults; config/params/controller_node.yaml says what each one means, with
+    the same values."""
+
+    diagnostics_stride: int = 1
+    environment: str = "env1"
+    replan_lead_s: float = 0.15
+    gait: str = ROBOT_PACED
 
 
-def _rotation_from_quaternion(x: float, y: float, z: float, w: float) -> np.ndarray:
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
-
-
-def observation_from_messages(joint_state: JointState, odometry: Odometry, contacts: dict, com_position=None):
-    """sim_bridge Observation from the tick's messages (twist in ``base``, as sim_node publishes it).
-
-    Foot positions are not transported (NaN); the controller reads only the contact flags.
-    """
-
-    pose = odometry.pose.pose
-    world_R_base = _rotation_from_quaternion(pose.orientation.x, pose.orientation.y, pose.orientation.z,
-                                             pose.orientation.w)
-    world_T_base = np.eye(4)
-    world_T_base[:3, :3] = world_R_base
-    world_T_base[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
-    twist = odometry.twist.twist
-    linear_in_world = world_R_base @ np.array([twist.linear.x, twist.linear.y, twist.linear.z])
-    angular_in_world = world_R_base @ np.array([twist.angular.x, twist.angular.y, twist.angular.z])
-    foot_contacts = {}
-    for foot in FEET:
-        wrench = contacts[foot].wrench
-        force = np.array([wrench.force.x, wrench.force.y, wrench.force.z])
-        foot_contacts[foot] = FootContact(
-            in_contact=bool(force[2] > CONTACT_FORCE_THRESHOLD_N), force_in_world=force,
-            position_in_world=np.full(3, np.nan),
-        )
-    stamp_ns = _stamp_ns(joint_state.header)
-    return Observation(
-        time_s=stamp_ns * 1e-9,
-        tick=stamp_ns // 1_000_000,
-        base=BaseState(world_T_base, linear_in_world, angular_in_world),
-        joint_positions_rad=dict(zip(joint_state.name, joint_state.position)),
-        joint_velocities_rad_s=dict(zip(joint_state.name, joint_state.velocity)),
-        com_position_in_world=np.array([np.nan] * 3) if com_position is None else np.asarray(com_position, dtype=float),
-        com_velocity_in_world=np.full(3, np.nan),
-        foot_contacts=foot_contacts,
-    )
+DEFAULTS = ControllerNodeDefaults()
 
 
 class ControllerNode(Node):
@@ -152,15 +107,15 @@ class ControllerNode(Node):
         super().__init__("controller_node")
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
-        declare(self, "diagnostics_stride", 1, "every n-th tick, n >= 1", rule=lambda value: value >= 1,
-                rule_text=">= 1")
-        declare(self, "environment", "env1", "a name in config/environments or a YAML path")
-        self._replan_lead_s = float(declare(
-            self, "replan_lead_s", 0.15, "simulation seconds such as 0.15", rule=lambda value: value >= 0.0,
+        declare_default(self, DEFAULTS, "diagnostics_stride", "every n-th tick, n >= 1",
+                        rule=lambda value: value >= 1, rule_text=">= 1")
+        declare_default(self, DEFAULTS, "environment", "a name in config/environments or a YAML path")
+        self._replan_lead_s = float(declare_default(
+            self, DEFAULTS, "replan_lead_s", "simulation seconds such as 0.15", rule=lambda value: value >= 0.0,
             rule_text=">= 0",
         ))
-        self._gait = declare(self, "gait", "as_planned", f"one of {', '.join(GAITS)}, as sim_node's gait",
-                             rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
+        self._gait = declare_default(self, DEFAULTS, "gait", f"one of {', '.join(GAITS)}, as sim_node's gait",
+                                     rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
         self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
         self._controller = controller_factory(self._gait)
 
@@ -169,24 +124,23 @@ class ControllerNode(Node):
 
         # The robot's foothold model, as the planner checks it: robot-paced plans walk its contacts.
         self._footholds = RobotFootholds(self._environment)
-        self._effort_publisher = self.create_publisher(JointState, "/controller/effort", LOCKSTEP_QOS)
-        self._diagnostics_publisher = self.create_publisher(ControllerDiagnostics, "/controller/diagnostics",
-                                                            LOCKSTEP_QOS)
-        self._boundary_publisher = self.create_publisher(StepBoundary, "/controller/step_boundary", LATCHED_QOS)
-        # One StepReport per touchdown: foothold, edge distances, swing clearance, DCM error.
-        self._step_report_publisher = self.create_publisher(StepReport, STEP_REPORT_TOPIC, STEP_REPORT_QOS)
-        self._step_evidence = NodeStepEvidence(self._controller.robot, self._environment)
+        publisher = lambda topic: self.create_publisher(topic.message_type, topic.name, topic.qos)  # noqa: E731
         noop = lambda _message: None  # noqa: E731 (the take loop reads; no callback ever runs)
-        self._joint_subscription = self.create_subscription(JointState, "/joint_states", noop, LOCKSTEP_QOS)
-        self._odom_subscription = self.create_subscription(Odometry, "/sim/odom", noop, LOCKSTEP_QOS)
-        self._com_position_subscription = self.create_subscription(PointStamped, "/sim/com", noop, LOCKSTEP_QOS)
-        self._contact_subscriptions = {
-            foot: self.create_subscription(WrenchStamped, f"/sim/contacts/{foot}", noop, LOCKSTEP_QOS) for foot in FEET
-        }
-        self._footsteps_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", noop, LATCHED_QOS)
-        self._com_subscription = self.create_subscription(ComTrajectory, "/plan/com_trajectory", noop, LATCHED_QOS)
+        subscription = lambda topic: self.create_subscription(topic.message_type, topic.name, noop, topic.qos)  # noqa: E731
+        self._effort_publisher = publisher(graph.CONTROLLER_EFFORT)
+        self._diagnostics_publisher = publisher(graph.CONTROLLER_DIAGNOSTICS)
+        self._boundary_publisher = publisher(graph.CONTROLLER_STEP_BOUNDARY)
+        # One StepReport per touchdown: foothold, edge distances, swing clearance, DCM error.
+        self._step_report_publisher = publisher(graph.CONTROLLER_STEP_REPORT)
+        self._step_evidence = NodeStepEvidence(self._controller.robot, self._environment)
+        self._joint_subscription = subscription(graph.JOINT_STATES)
+        self._odom_subscription = subscription(graph.SIM_ODOM)
+        self._com_position_subscription = subscription(graph.SIM_COM)
+        self._contact_subscriptions = {foot: subscription(topic) for foot, topic in graph.SIM_CONTACTS.items()}
+        self._footsteps_subscription = subscription(graph.PLAN_FOOTSTEPS)
+        self._com_subscription = subscription(graph.PLAN_COM_TRAJECTORY)
         # The simulator judges falls on ground truth; the controller then sends its safe command.
-        self._sim_diagnostics_subscription = self.create_subscription(SimDiagnostics, "/sim/diagnostics", noop, 10)
+        self._sim_diagnostics_subscription = subscription(graph.SIM_DIAGNOSTICS)
         self._take_loop = TakeLoop(self, [
             self._joint_subscription, self._odom_subscription, self._com_position_subscription,
             *self._contact_subscriptions.values(),
@@ -357,14 +311,14 @@ class ControllerNode(Node):
         joint_state = self._latest.get(self._joint_subscription)
         if joint_state is None:
             return None
-        stamp_ns = _stamp_ns(joint_state.header)
-        if stamp_ns <= self._last_answered_ns:
+        tick_ns = stamp_ns(joint_state.header)
+        if tick_ns <= self._last_answered_ns:
             return None
         odometry = self._latest.get(self._odom_subscription)
         com = self._latest.get(self._com_position_subscription)
         contacts = {foot: self._latest.get(sub) for foot, sub in self._contact_subscriptions.items()}
         parts = [odometry, com, *contacts.values()]
-        if any(part is None or _stamp_ns(part.header) != stamp_ns for part in parts):
+        if any(part is None or stamp_ns(part.header) != tick_ns for part in parts):
             return None
         return joint_state, odometry, com, contacts
 
@@ -380,9 +334,7 @@ class ControllerNode(Node):
         return float(max(np.linalg.norm(a - b) for a, b in zip(landed, planned)))
 
     def _answer(self, joint_state, odometry, com, contacts) -> None:
-        observation = observation_from_messages(
-            joint_state, odometry, contacts, (com.point.x, com.point.y, com.point.z)
-        )
+        observation = observation_from_messages(joint_state, odometry, com, contacts)
         if self._pending_messages is not None:
             self._take_plan(observation)
         if not self._has_plan:
@@ -400,7 +352,7 @@ class ControllerNode(Node):
         # After the effort: a touchdown's evidence (~1-2 ms) must not delay the simulator's tick.
         for report in self._step_evidence.after_tick(self._controller, observation, diagnostics):
             self._step_report_publisher.publish(step_report_message(report))
-        self._last_answered_ns = _stamp_ns(joint_state.header)
+        self._last_answered_ns = stamp_ns(joint_state.header)
         self._ticks_answered += 1
         if self._ticks_answered % self._diagnostics_stride == 0:
             self._diagnostics_publisher.publish(_diagnostics_message(diagnostics, joint_state.header))
@@ -430,11 +382,11 @@ def _boundary_message(boundary, task: str, header) -> StepBoundary:
 
     down = np.array([0.0, 0.0, FOOT_RADIUS_M])
     return StepBoundary(
-        header=Header(stamp=header.stamp, frame_id="world"),
+        header=Header(stamp=header.stamp, frame_id=graph.WORLD_FRAME_ID),
         task=task,
         touchdown_index=int(boundary.touchdown_index),
         touchdown_time_s=float(boundary.time_s),
-        stance_foot=LEFT if boundary.foot == FEET[0] else RIGHT,
+        stance_foot=LEFT if boundary.foot == graph.CONTACT_FEET[0] else RIGHT,
         stance_position=_point(boundary.position_in_world - down),
         other_position=_point(boundary.other_position_in_world - down),
         heading_rad=float(boundary.heading_rad),
@@ -446,7 +398,7 @@ def _boundary_message(boundary, task: str, header) -> StepBoundary:
 def _diagnostics_message(diagnostics, header) -> ControllerDiagnostics:
     """ROS message of qp_controller.diagnostics.ControllerDiagnostics, stamped with the tick."""
     return ControllerDiagnostics(
-        header=Header(stamp=header.stamp, frame_id="world"),
+        header=Header(stamp=header.stamp, frame_id=graph.WORLD_FRAME_ID),
         qp_solve_time_s=float(diagnostics.qp_solve_time_s),
         tick_compute_time_s=float(diagnostics.tick_compute_time_s),
         qp_iterations=int(diagnostics.qp_iterations),

@@ -1,5 +1,6 @@
-"""controller_node's per-step evidence: StepReport messages on /controller/step_report, one per
-touchdown (the ROS side of qp_controller.step_report).
+"""controller_node's per-step evidence: StepReport messages on /controller/step_report
+(ltl_locomotion.graph_contract.CONTROLLER_STEP_REPORT), one per touchdown (the ROS side of
+qp_controller.step_report).
 
 The node's observations carry no foot positions (the simulator does not send them), so the swing
 foot's centre comes from forward kinematics of the measured joints, every SWING_SAMPLE_PERIOD_TICKS
@@ -9,18 +10,14 @@ ticks. The closest leg–terrain distance is the simulator's (/sim/diagnostics);
 import numpy as np
 import pinocchio as pin
 from geometry_msgs.msg import Point, Vector3
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header
 
+from ltl_locomotion.graph_contract import WORLD_FRAME_ID
 from ltl_locomotion_msgs.msg import StepReport as StepReportMessage
 from qp_controller.exceptions import StateError
 from qp_controller.model_terms import state_from_observation
 from qp_controller.step_report import StepEvidence, StepReport, swing_foot_of_phase, terrain_geometry_from_environment
 
-STEP_REPORT_TOPIC = "/controller/step_report"
-# Reliable with a deep history: one message per step, none may be lost to a slow recorder.
-STEP_REPORT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.VOLATILE)
 # Swing foot sampled every 4 ticks (4 mm apart at 1 m/s, ~100 samples a swing): rebuilding the
 # state and its forward kinematics costs ~40 µs under load, ~10 µs a tick on average this way.
 SWING_SAMPLE_PERIOD_TICKS = 4
@@ -72,7 +69,7 @@ def _point(values) -> Point:
     return Point(x=x, y=y, z=z)
 
 
-def step_report_message(report: StepReport, frame_id: str = "world") -> StepReportMessage:
+def step_report_message(report: StepReport, frame_id: str = WORLD_FRAME_ID) -> StepReportMessage:
     """The StepReport message of ``report``, stamped with its touchdown's simulation time."""
     stamp_ns = int(round(report.time_s * 1e9))
     header = Header(frame_id=frame_id)

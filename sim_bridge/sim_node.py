@@ -11,9 +11,11 @@ Every tick k (stamp k * 1 ms of simulation time) it publishes /clock (rosgraph_m
 that led here), /sim/odom (nav_msgs/Odometry, base ground truth: pose in ``world``, twist in
 ``base`` as REP 105 asks), /sim/com (geometry_msgs/PointStamped, ground-truth CoM in ``world``)
 and /sim/contacts/{left,right}_foot (geometry_msgs/WrenchStamped, total contact force on the
-foot in ``world``, zero without contact); then it waits for /controller/effort stamped with tick
-k and steps. See ltl_locomotion.lockstep for the timeout rule; /sim/diagnostics reports ticks,
-misses, the real-time factor and falls every ``diagnostics_period_ticks`` and at once on a fall.
+foot in ``world``, zero without contact), encoded by sim_bridge.observation_messages (the codec
+controller_node decodes them with); then it waits for /controller/effort stamped with tick k and
+steps. Topic names, types and QoS: ltl_locomotion.graph_contract. See ltl_locomotion.lockstep for
+the timeout rule; /sim/diagnostics reports ticks, misses, the real-time factor and falls every
+``diagnostics_period_ticks`` and at once on a fall.
 
 The loop is a WaitSet + take loop (ltl_locomotion.take_loop_node), not an executor: this node has
 no callbacks to run besides the command it waits for, and the executor's overhead per message is
@@ -23,65 +25,51 @@ what limits rclpy's rate.
 import sys
 import threading
 import time
+from dataclasses import dataclass
 
-import numpy as np
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PointStamped, WrenchStamped
-from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor, RealTimePacer
 from ltl_locomotion.node_main import run_take_loop_node
-from ltl_locomotion.parameters_node import declare
+from ltl_locomotion.parameters_node import declare_default
 from ltl_locomotion.take_loop_node import TakeLoop
-from ltl_locomotion_msgs.msg import ComTrajectory, FootstepPlan, SimDiagnostics
+from ltl_locomotion_msgs.msg import SimDiagnostics
 from ltl_planner.environment.environment import Environment
 from ltl_planner.exceptions import LtlPlannerError
-from qp_controller.gait.conversion import GAITS, PlanConversionError, first_plan_from_messages
+from qp_controller.gait.conversion import GAITS, ROBOT_PACED, PlanConversionError, first_plan_from_messages
 from qp_controller.gait.robot_paced import RobotFootholds
 from qp_controller.robot_model import load_robot_model, standing_posture
 from sim_bridge.exceptions import SimBridgeError
 from sim_bridge.fall_detection import detect_fall
 from sim_bridge.leg_clearance import monitor_for
 from sim_bridge.leg_clearance_message import leg_clearance_fields
+from sim_bridge.observation_messages import ObservationEncoder, stamp_message
 from sim_bridge.pybullet_backend import PyBulletBackend
 from sim_bridge.terrain import terrain_from_environment
 
-WORLD_FRAME_ID = "world"
-BASE_FRAME_ID = "base"
-# The lockstep topics: reliable, keep last, so no tick's message is dropped between two processes.
-LOCKSTEP_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 EXIT_CONTROLLER_SILENT = 3
-FEET = ("left_foot", "right_foot")
 
 
-def _stamp(stamp_ns: int) -> Time:
-    return Time(sec=stamp_ns // 1_000_000_000, nanosec=stamp_ns % 1_000_000_000)
+@dataclass(frozen=True)
+class SimNodeDefaults:
+    """sim_node's parameter defaults; config/params/sim_node.yaml says what each one means, with the same values."""
+
+    environment: str = "env1"
+    gui: bool = False
+    real_time: bool = False
+    command_timeout_s: float = 1.0
+    startup_timeout_s: float = 120.0
+    max_consecutive_missed_commands: int = 10
+    diagnostics_period_ticks: int = 100
+    gait: str = ROBOT_PACED
+    max_ticks: int = 0
 
 
-def _quaternion_xyzw(rotation: np.ndarray) -> tuple:
-    # Shepperd's method, stable for every rotation.
-    m = rotation
-    trace = m[0, 0] + m[1, 1] + m[2, 2]
-    if trace > 0.0:
-        s = 2.0 * np.sqrt(trace + 1.0)
-        return ((m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s)
-    i = int(np.argmax(np.diag(m)))
-    j, k = (i + 1) % 3, (i + 2) % 3
-    s = 2.0 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
-    q = [0.0, 0.0, 0.0, 0.0]
-    q[i] = 0.25 * s
-    q[j] = (m[j, i] + m[i, j]) / s
-    q[k] = (m[k, i] + m[i, k]) / s
-    q[3] = (m[k, j] - m[j, k]) / s
-    return tuple(q)
+DEFAULTS = SimNodeDefaults()
 
 
 class SimNode(Node):
@@ -92,22 +80,22 @@ class SimNode(Node):
         super().__init__("sim_node")
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
-        declare(self, "environment", "env1", "a name in config/environments or a YAML path")
-        declare(self, "gui", False, "true or false")
+        declare_default(self, DEFAULTS, "environment", "a name in config/environments or a YAML path")
+        declare_default(self, DEFAULTS, "gui", "true or false")
 
-        self._gait = declare(self, "gait", "as_planned", f"one of {', '.join(GAITS)}, as controller_node's gait",
-                             rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
-        declare(self, "command_timeout_s", 1.0, "a wall-clock wait per tick in seconds such as 1.0",
-                rule=lambda value: value > 0.0, rule_text="> 0")
-        declare(self, "startup_timeout_s", 120.0, "seconds to wait for the first plan such as 120.0",
-                rule=lambda value: value > 0.0, rule_text="> 0")
-        declare(self, "max_consecutive_missed_commands", 10, "a number of ticks >= 1 such as 10",
-                rule=lambda value: value >= 1, rule_text=">= 1")
-        declare(self, "real_time", False, "true or false")
-        declare(self, "diagnostics_period_ticks", 100, "a number of ticks >= 1 such as 100",
-                rule=lambda value: value >= 1, rule_text=">= 1")
-        declare(self, "max_ticks", 0, "a number of ticks, 0 for no limit", rule=lambda value: value >= 0,
-                rule_text=">= 0")
+        self._gait = declare_default(self, DEFAULTS, "gait", f"one of {', '.join(GAITS)}, as controller_node's gait",
+                                     rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
+        declare_default(self, DEFAULTS, "command_timeout_s", "a wall-clock wait per tick in seconds such as 1.0",
+                        rule=lambda value: value > 0.0, rule_text="> 0")
+        declare_default(self, DEFAULTS, "startup_timeout_s", "seconds to wait for the first plan such as 120.0",
+                        rule=lambda value: value > 0.0, rule_text="> 0")
+        declare_default(self, DEFAULTS, "max_consecutive_missed_commands", "a number of ticks >= 1 such as 10",
+                        rule=lambda value: value >= 1, rule_text=">= 1")
+        declare_default(self, DEFAULTS, "real_time", "true or false")
+        declare_default(self, DEFAULTS, "diagnostics_period_ticks", "a number of ticks >= 1 such as 100",
+                        rule=lambda value: value >= 1, rule_text=">= 1")
+        declare_default(self, DEFAULTS, "max_ticks", "a number of ticks, 0 for no limit",
+                        rule=lambda value: value >= 0, rule_text=">= 0")
         parameter = lambda name: self.get_parameter(name).value  # noqa: E731
         self._startup_timeout_s = float(parameter("startup_timeout_s"))
         self._diagnostics_period = max(1, int(parameter("diagnostics_period_ticks")))
@@ -127,35 +115,24 @@ class SimNode(Node):
             )
         )
         self._real_time_factor = RealTimeFactor(self._time_step_s)
-        self._clock_publisher = self.create_publisher(Clock, "/clock", LOCKSTEP_QOS)
-        self._joint_publisher = self.create_publisher(JointState, "/joint_states", LOCKSTEP_QOS)
-        self._odom_publisher = self.create_publisher(Odometry, "/sim/odom", LOCKSTEP_QOS)
-        self._com_publisher = self.create_publisher(PointStamped, "/sim/com", LOCKSTEP_QOS)
-        self._diagnostics_publisher = self.create_publisher(SimDiagnostics, "/sim/diagnostics", 10)
-        self._effort_subscription = self.create_subscription(
-            JointState, "/controller/effort", lambda _message: None, LOCKSTEP_QOS
-        )
-        self._take_loop = TakeLoop(self, [self._effort_subscription])
-        self._contact_publishers = {
-            foot: self.create_publisher(WrenchStamped, f"/sim/contacts/{foot}", LOCKSTEP_QOS) for foot in FEET
-        }
+        publisher = lambda topic: self.create_publisher(topic.message_type, topic.name, topic.qos)  # noqa: E731
         noop = lambda _message: None  # noqa: E731 (read by the take loop only)
-        self._footsteps_subscription = self.create_subscription(FootstepPlan, "/plan/footsteps", noop, LATCHED_QOS)
-        self._com_subscription = self.create_subscription(ComTrajectory, "/plan/com_trajectory", noop, LATCHED_QOS)
+        subscription = lambda topic: self.create_subscription(topic.message_type, topic.name, noop, topic.qos)  # noqa: E731
+        self._clock_publisher = publisher(graph.CLOCK)
+        self._joint_publisher = publisher(graph.JOINT_STATES)
+        self._odom_publisher = publisher(graph.SIM_ODOM)
+        self._com_publisher = publisher(graph.SIM_COM)
+        self._diagnostics_publisher = publisher(graph.SIM_DIAGNOSTICS)
+        self._effort_subscription = subscription(graph.CONTROLLER_EFFORT)
+        self._take_loop = TakeLoop(self, [self._effort_subscription])
+        self._contact_publishers = {foot: publisher(topic) for foot, topic in graph.SIM_CONTACTS.items()}
+        self._footsteps_subscription = subscription(graph.PLAN_FOOTSTEPS)
+        self._com_subscription = subscription(graph.PLAN_COM_TRAJECTORY)
         self._plan_loop = TakeLoop(self, [self._footsteps_subscription, self._com_subscription])
-        self._contact_messages = {foot: WrenchStamped() for foot in FEET}
-        for foot, message in self._contact_messages.items():
-            message.header.frame_id = WORLD_FRAME_ID
         self._torques_nm = {}
         self._fell = False
         self._fall_detail = ""
-        # Messages reused every tick: building them is a measurable share of a 1 ms tick.
-        self._joint_message = JointState()
-        self._odom_message = Odometry()
-        self._odom_message.header.frame_id = WORLD_FRAME_ID
-        self._odom_message.child_frame_id = BASE_FRAME_ID
-        self._com_message = PointStamped()
-        self._com_message.header.frame_id = WORLD_FRAME_ID
+        self._encoder = ObservationEncoder()
         # Replaced by main() with the Event its SIGINT/SIGTERM handlers set.
         self.stop_requested = threading.Event()
 
@@ -164,43 +141,13 @@ class SimNode(Node):
         self.stop_requested.set()
 
     def _publish_state(self, observation) -> None:
-        stamp = _stamp(self._lockstep.stamp_ns())
-        self._clock_publisher.publish(Clock(clock=stamp))
-        joints = self._joint_message
-        joints.header.stamp = stamp
-        names = list(observation.joint_positions_rad)
-        joints.name = names
-        joints.position = [float(observation.joint_positions_rad[n]) for n in names]
-        joints.velocity = [float(observation.joint_velocities_rad_s[n]) for n in names]
-        joints.effort = [float(self._torques_nm.get(n, 0.0)) for n in names]
-        self._joint_publisher.publish(joints)
-        odom = self._odom_message
-        odom.header.stamp = stamp
-        base = observation.base
-        position = base.position_in_world
-        odom.pose.pose.position.x, odom.pose.pose.position.y, odom.pose.pose.position.z = (float(v) for v in position)
-        qx, qy, qz, qw = _quaternion_xyzw(base.world_R_base)
-        orientation = odom.pose.pose.orientation
-        orientation.x, orientation.y, orientation.z, orientation.w = float(qx), float(qy), float(qz), float(qw)
-        base_R_world = base.world_R_base.T
-        linear_in_base = base_R_world @ base.linear_velocity_base_in_world
-        angular_in_base = base_R_world @ base.angular_velocity_base_in_world
-        twist = odom.twist.twist
-        twist.linear.x, twist.linear.y, twist.linear.z = (float(v) for v in linear_in_base)
-        twist.angular.x, twist.angular.y, twist.angular.z = (float(v) for v in angular_in_base)
-        self._odom_publisher.publish(odom)
-        for foot, contact in observation.foot_contacts.items():
-            message = self._contact_messages.get(foot)
-            if message is None:
-                continue
-            message.header.stamp = stamp
-            force = contact.force_in_world if contact.in_contact else (0.0, 0.0, 0.0)
-            message.wrench.force.x, message.wrench.force.y, message.wrench.force.z = (float(v) for v in force)
+        messages = self._encoder.encode(observation, self._lockstep.stamp_ns(), self._torques_nm)
+        self._clock_publisher.publish(messages.clock)
+        self._joint_publisher.publish(messages.joint_state)
+        self._odom_publisher.publish(messages.odometry)
+        for foot, message in messages.contacts.items():
             self._contact_publishers[foot].publish(message)
-        com = self._com_message
-        com.header.stamp = stamp
-        com.point.x, com.point.y, com.point.z = (float(v) for v in observation.com_position_in_world)
-        self._com_publisher.publish(com)
+        self._com_publisher.publish(messages.com)
 
     def _wait_for_command(self, timeout_s: float) -> bool:
         """Take commands until the one for the current tick arrives or ``timeout_s`` passes."""
@@ -230,7 +177,8 @@ class SimNode(Node):
         # The same foothold model controller_node converts with: both stand the robot on the same contacts.
         footholds = RobotFootholds(environment)
 
-        self.get_logger().info("waiting for a plan on /plan/footsteps and /plan/com_trajectory")
+        self.get_logger().info(
+            f"waiting for a plan on {graph.PLAN_FOOTSTEPS.name} and {graph.PLAN_COM_TRAJECTORY.name}")
         footsteps = com = None
         while not self.stop_requested.is_set():
             self._plan_loop.wait(0.1)
@@ -254,7 +202,7 @@ class SimNode(Node):
         self._diagnostics_publisher.publish(
             SimDiagnostics(
                 **leg_clearance_fields(self._leg_clearance),
-                header=Header(stamp=_stamp(self._lockstep.stamp_ns()), frame_id=WORLD_FRAME_ID),
+                header=Header(stamp=stamp_message(self._lockstep.stamp_ns()), frame_id=graph.WORLD_FRAME_ID),
                 tick=self._lockstep.tick,
                 missed_commands=self._lockstep.missed_commands,
                 real_time_factor=float(self._real_time_factor.value),

@@ -8,7 +8,8 @@ controller_node:
     # A task that arrives mid-walk is planned from the first touchdown at least this far ahead
     # (published on /controller/step_boundary; docs/preemption.md) [s of simulation time].
     replan_lead_s: 0.15
-    # Conversion of a plan received while standing (ltl_locomotion/plan_conversion.py, docs/graph.md):
+    # Conversion of a plan received while standing (qp_controller/gait/conversion.py, docs/graph.md):
     # as_planned (the planner's steps, times and CoM) or robot_paced (its contact path in 0.4 s robot
-    # steps, as ltl_walk env1). Must equal sim_node's gait. A mid-walk replacement is always as planned.
+    # steps, as ltl_walk env1). Must equal sim_node's gait (ltl_launch --gait sets both). A mid-walk
+    # replacement is always as planned.
     gait: robot_paced

@@ -16,7 +16,10 @@ sim_node:
     max_consecutive_missed_commands: 10
     # Ticks between /sim/diagnostics reports [-].
     diagnostics_period_ticks: 100
-    # Conversion of a plan received while standing (ltl_locomotion/plan_conversion.py, docs/graph.md):
+    # Conversion of a plan received while standing (qp_controller/gait/conversion.py, docs/graph.md):
     # as_planned (the planner's steps, times and CoM) or robot_paced (its contact path in 0.4 s robot
-    # steps, as ltl_walk env1). Must equal controller_node's gait. A mid-walk replacement is always as planned.
+    # steps, as ltl_walk env1). Must equal controller_node's gait (ltl_launch --gait sets both). A
+    # mid-walk replacement is always as planned.
     gait: robot_paced
+    # Stop stepping after this many ticks (a bound on simulated time, 1 ms each); 0: no bound [-].
+    max_ticks: 0

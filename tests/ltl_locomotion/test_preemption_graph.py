@@ -21,10 +21,10 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ltl_locomotion.bag.reader import iter_messages
 from ltl_locomotion_msgs.msg import StepBoundary
-from qp_controller.controller_node import observation_from_messages
 from qp_controller.gait.conversion import ConversionSettings, initial_stance_position
 from qp_controller.model_terms import compute_model_terms, state_from_observation
 from qp_controller.robot_model import load_robot_model
+from sim_bridge.observation_messages import observation_from_messages
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
@@ -142,8 +142,7 @@ def _feet_at(messages: dict, stamp_s: float) -> dict:
         return found[0]
 
     contacts = {foot: at(f"/sim/contacts/{foot}") for foot in ("left_foot", "right_foot")}
-    com = at("/sim/com").point
-    observation = observation_from_messages(at("/joint_states"), at("/sim/odom"), contacts, (com.x, com.y, com.z))
+    observation = observation_from_messages(at("/joint_states"), at("/sim/odom"), at("/sim/com"), contacts)
     robot = load_robot_model()
     terms = compute_model_terms(robot, robot.model.createData(), state_from_observation(robot, observation))
     return {foot: np.asarray(p, dtype=float) for foot, p in terms.foot_positions_in_world.items()}

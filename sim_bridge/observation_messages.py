@@ -1,0 +1,183 @@
+"""The simulator's Observation as the tick's messages and back: the one codec of the lockstep.
+
+sim_node encodes each tick's Observation into /joint_states, /sim/odom, /sim/com and
+/sim/contacts/{left,right}_foot (ltl_locomotion.graph_contract); controller_node decodes the same
+messages into an Observation. Both directions live here, beside the Observation they translate
+(sim_bridge.observation), so a field added to one side cannot be forgotten on the other, and
+tests/sim_bridge/test_observation_messages.py round-trips real observations through them. It is a
+node shell (pyproject.toml, contract ``layers``): it imports message packages, which the
+simulator's core may not.
+
+What the messages carry, and so what a decoded Observation holds:
+
+- time and tick: the header stamp, tick k at k ms of simulation time (time_s = stamp in s, tick =
+  stamp in ms);
+- joints: positions and velocities by name; efforts are the torques applied on the tick that led
+  here (an input of the encoder, not part of the Observation);
+- base: pose in ``world`` (orientation as a unit quaternion), twist in ``base`` (REP 105), rotated
+  back to world on decoding;
+- CoM position in ``world``; the CoM velocity is not sent (NaN);
+- per foot, the total contact force in ``world``, zero without contact; decoded, a foot is in
+  contact when the normal force exceeds CONTACT_FORCE_THRESHOLD_N; foot positions and the non-foot
+  contact links are not sent (NaN, empty): the controller reads only the contact flags.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import PointStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from ltl_locomotion.graph_contract import BASE_FRAME_ID, CONTACT_FEET, WORLD_FRAME_ID
+from sim_bridge.observation import BaseState, FootContact, Observation
+
+# A foot touches the ground when its contact wrench carries more than this normal force [N].
+CONTACT_FORCE_THRESHOLD_N = 1e-6
+
+
+def stamp_message(stamp_ns: int) -> Time:
+    """builtin_interfaces/Time of a simulation time in [ns]."""
+    return Time(sec=stamp_ns // 1_000_000_000, nanosec=stamp_ns % 1_000_000_000)
+
+
+def stamp_ns(header) -> int:
+    """Simulation time of a message header in [ns]."""
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+
+def quaternion_xyzw(rotation: np.ndarray) -> tuple:
+    """Unit quaternion (x, y, z, w) of a 3x3 rotation matrix, by Shepperd's method (stable for every rotation)."""
+    m = rotation
+    trace = m[0, 0] + m[1, 1] + m[2, 2]
+    if trace > 0.0:
+        s = 2.0 * np.sqrt(trace + 1.0)
+        return ((m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s)
+    i = int(np.argmax(np.diag(m)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[i] = 0.25 * s
+    q[j] = (m[j, i] + m[i, j]) / s
+    q[k] = (m[k, i] + m[i, k]) / s
+    q[3] = (m[k, j] - m[j, k]) / s
+    return tuple(q)
+
+
+def rotation_from_quaternion(x: float, y: float, z: float, w: float) -> np.ndarray:
+    """3x3 rotation matrix of a unit quaternion (x, y, z, w)."""
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+@dataclass(frozen=True)
+class TickMessages:
+    """The messages of one tick, in the order sim_node publishes them (contacts by foot)."""
+
+    clock: Clock
+    joint_state: JointState
+    odometry: Odometry
+    contacts: dict
+    com: PointStamped
+
+
+class ObservationEncoder:
+    """Encodes Observations into one set of messages, reused every tick.
+
+    Building the messages anew is a measurable share of a 1 ms tick, so the same objects are
+    filled each time: publish (or copy) them before the next ``encode``.
+    """
+
+    def __init__(self) -> None:
+        self._joint_state = JointState()
+        self._odometry = Odometry()
+        self._odometry.header.frame_id = WORLD_FRAME_ID
+        self._odometry.child_frame_id = BASE_FRAME_ID
+        self._com = PointStamped()
+        self._com.header.frame_id = WORLD_FRAME_ID
+        self._contacts = {foot: WrenchStamped() for foot in CONTACT_FEET}
+        for message in self._contacts.values():
+            message.header.frame_id = WORLD_FRAME_ID
+
+    def encode(self, observation: Observation, stamp_ns: int, efforts_nm: dict) -> TickMessages:
+        """The tick's messages of ``observation``, stamped ``stamp_ns`` [ns].
+
+        ``efforts_nm``: joint torques applied on the tick that led here, by name [N m] (0 for a
+        joint without one). Feet of the observation other than CONTACT_FEET are not sent.
+        """
+        stamp = stamp_message(stamp_ns)
+        joints = self._joint_state
+        joints.header.stamp = stamp
+        names = list(observation.joint_positions_rad)
+        joints.name = names
+        joints.position = [float(observation.joint_positions_rad[n]) for n in names]
+        joints.velocity = [float(observation.joint_velocities_rad_s[n]) for n in names]
+        joints.effort = [float(efforts_nm.get(n, 0.0)) for n in names]
+        odom = self._odometry
+        odom.header.stamp = stamp
+        base = observation.base
+        position = base.position_in_world
+        odom.pose.pose.position.x, odom.pose.pose.position.y, odom.pose.pose.position.z = (float(v) for v in position)
+        qx, qy, qz, qw = quaternion_xyzw(base.world_R_base)
+        orientation = odom.pose.pose.orientation
+        orientation.x, orientation.y, orientation.z, orientation.w = float(qx), float(qy), float(qz), float(qw)
+        base_R_world = base.world_R_base.T
+        linear_in_base = base_R_world @ base.linear_velocity_base_in_world
+        angular_in_base = base_R_world @ base.angular_velocity_base_in_world
+        twist = odom.twist.twist
+        twist.linear.x, twist.linear.y, twist.linear.z = (float(v) for v in linear_in_base)
+        twist.angular.x, twist.angular.y, twist.angular.z = (float(v) for v in angular_in_base)
+        contacts = {}
+        for foot, contact in observation.foot_contacts.items():
+            message = self._contacts.get(foot)
+            if message is None:
+                continue
+            message.header.stamp = stamp
+            force = contact.force_in_world if contact.in_contact else (0.0, 0.0, 0.0)
+            message.wrench.force.x, message.wrench.force.y, message.wrench.force.z = (float(v) for v in force)
+            contacts[foot] = message
+        com = self._com
+        com.header.stamp = stamp
+        com.point.x, com.point.y, com.point.z = (float(v) for v in observation.com_position_in_world)
+        return TickMessages(Clock(clock=stamp), joints, odom, contacts, com)
+
+
+def observation_from_messages(joint_state: JointState, odometry: Odometry, com: PointStamped,
+                              contacts: dict) -> Observation:
+    """The Observation of one tick's messages (``contacts``: WrenchStamped by foot, CONTACT_FEET).
+
+    What the messages do not carry is NaN or empty (module docstring).
+    """
+    pose = odometry.pose.pose
+    world_R_base = rotation_from_quaternion(pose.orientation.x, pose.orientation.y, pose.orientation.z,
+                                            pose.orientation.w)
+    world_T_base = np.eye(4)
+    world_T_base[:3, :3] = world_R_base
+    world_T_base[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
+    twist = odometry.twist.twist
+    linear_in_world = world_R_base @ np.array([twist.linear.x, twist.linear.y, twist.linear.z])
+    angular_in_world = world_R_base @ np.array([twist.angular.x, twist.angular.y, twist.angular.z])
+    foot_contacts = {}
+    for foot in CONTACT_FEET:
+        wrench = contacts[foot].wrench
+        force = np.array([wrench.force.x, wrench.force.y, wrench.force.z])
+        foot_contacts[foot] = FootContact(
+            in_contact=bool(force[2] > CONTACT_FORCE_THRESHOLD_N), force_in_world=force,
+            position_in_world=np.full(3, np.nan),
+        )
+    tick_ns = stamp_ns(joint_state.header)
+    return Observation(
+        time_s=tick_ns * 1e-9,
+        tick=tick_ns // 1_000_000,
+        base=BaseState(world_T_base, linear_in_world, angular_in_world),
+        joint_positions_rad=dict(zip(joint_state.name, joint_state.position)),
+        joint_velocities_rad_s=dict(zip(joint_state.name, joint_state.velocity)),
+        com_position_in_world=np.array([com.point.x, com.point.y, com.point.z], dtype=float),
+        com_velocity_in_world=np.full(3, np.nan),
+        foot_contacts=foot_contacts,
+    )
