@@ -26,6 +26,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import node_params_file, resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.launch_watch_node import LaunchWatchNode
@@ -306,24 +307,26 @@ class _Watcher:
 
 # With --record, the recorder must hear these before the task starts the run.
 RECORDED_BEFORE_START = (
-    "/task", "/clock", "/joint_states", "/sim/odom", "/sim/com", "/controller/effort", "/controller/diagnostics",
-    "/sim/diagnostics", "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/task/progress",
-    "/planner/environment",
+    graph.TASK, graph.CLOCK, graph.JOINT_STATES, graph.SIM_ODOM, graph.SIM_COM, graph.CONTROLLER_EFFORT,
+    graph.CONTROLLER_DIAGNOSTICS, graph.SIM_DIAGNOSTICS, graph.PLANNER_STATUS, graph.PLAN_FOOTSTEPS,
+    graph.PLAN_COM_TRAJECTORY, graph.TASK_PROGRESS, graph.PLANNER_ENVIRONMENT,
 )
 
 
-def _start_watcher(options: argparse.Namespace, domain_id: int) -> _Watcher:
-    readers = [("/task", "planner_node")]
+def watched_readers(options: argparse.Namespace) -> tuple:
+    """(topic, node) subscriptions the launcher waits for before it sends the task: the planner's
+    /task, and with --record the recorder on every topic of RECORDED_BEFORE_START that a started
+    node publishes (/task, published by the launcher itself, always)."""
+    readers = [(graph.TASK.name, "planner_node")]
     if options.record:
         selected = options.nodes.split(",") if options.nodes else list(NODE_MODULES)
-        publishers = {
-            "/clock": "sim_node", "/joint_states": "sim_node", "/sim/odom": "sim_node", "/sim/com": "sim_node",
-            "/sim/diagnostics": "sim_node", "/controller/effort": "controller_node",
-            "/controller/diagnostics": "controller_node", "/task/progress": "task_monitor",
-        }
-        readers += [(topic, "recorder") for topic in RECORDED_BEFORE_START
-                    if publishers.get(topic, "planner_node") in selected or topic == "/task"]
-    return _Watcher(options.task, tuple(readers), domain_id)
+        readers += [(topic.name, "recorder") for topic in RECORDED_BEFORE_START
+                    if topic.publisher is None or topic.publisher in selected]
+    return tuple(readers)
+
+
+def _start_watcher(options: argparse.Namespace, domain_id: int) -> _Watcher:
+    return _Watcher(options.task, watched_readers(options), domain_id)
 
 
 if __name__ == "__main__":

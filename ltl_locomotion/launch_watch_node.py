@@ -3,21 +3,17 @@
 import threading
 
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.run_outcome import RunObservation
 from ltl_locomotion_msgs.msg import FootstepPlan, PlannerStatus, SimDiagnostics, TaskProgress
-
-STATUS_QOS = QoSProfile(
-    depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
 
 
 class LaunchWatchNode(Node):
     """Collects a RunObservation from /sim/diagnostics, /planner/status, /task/progress, /plan/footsteps."""
 
-    def __init__(self, initial_task: str | None, readers: tuple = (("/task", "planner_node"),)):
+    def __init__(self, initial_task: str | None, readers: tuple = ((graph.TASK.name, "planner_node"),)):
         """``readers``: (topic, node name) subscriptions that must exist before the task is sent."""
         super().__init__("ltl_launch")
         self._readers = tuple(readers)
@@ -25,13 +21,15 @@ class LaunchWatchNode(Node):
         self._observation = RunObservation(task=initial_task or "")
         self._initial_task = initial_task
         self._task_sent = False
-        self._task_publisher = self.create_publisher(String, "/task", 10)
+        self._task_publisher = self.create_publisher(graph.TASK.message_type, graph.TASK.name, graph.DEFAULT_QOS)
         # Not /clock nor /controller/diagnostics: at 1 kHz each, their callbacks would take CPU from
         # the lockstep; /sim/diagnostics carries the simulation time ten times a second.
-        self.create_subscription(SimDiagnostics, "/sim/diagnostics", self._on_sim_diagnostics, 10)
-        self.create_subscription(PlannerStatus, "/planner/status", self._on_planner_status, STATUS_QOS)
-        self.create_subscription(TaskProgress, "/task/progress", self._on_progress, 10)
-        self.create_subscription(FootstepPlan, "/plan/footsteps", self._on_plan, STATUS_QOS)
+        subscribe = lambda topic, callback, qos: self.create_subscription(  # noqa: E731
+            topic.message_type, topic.name, callback, qos)
+        subscribe(graph.SIM_DIAGNOSTICS, self._on_sim_diagnostics, graph.DEFAULT_QOS)
+        subscribe(graph.PLANNER_STATUS, self._on_planner_status, graph.WATCH_LATCHED_QOS)
+        subscribe(graph.TASK_PROGRESS, self._on_progress, graph.DEFAULT_QOS)
+        subscribe(graph.PLAN_FOOTSTEPS, self._on_plan, graph.WATCH_LATCHED_QOS)
         if initial_task is not None:
             # /task is volatile: publish only once the planner's subscription has matched ours.
             self._send_timer = self.create_timer(0.1, self._send_initial_task)
@@ -48,7 +46,7 @@ class LaunchWatchNode(Node):
         for topic, node_name in self._readers:
             if node_name not in {info.node_name for info in self.get_subscriptions_info_by_topic(topic)}:
                 return False
-        task_readers = sum(1 for topic, _ in self._readers if topic == "/task")
+        task_readers = sum(1 for topic, _ in self._readers if topic == graph.TASK.name)
         return self._task_publisher.get_subscription_count() >= task_readers
 
     def _send_initial_task(self) -> None:
@@ -57,7 +55,7 @@ class LaunchWatchNode(Node):
         self._task_publisher.publish(String(data=self._initial_task))
         self._task_sent = True
         self._send_timer.cancel()
-        self.get_logger().info(f"sent task {self._initial_task!r} on /task")
+        self.get_logger().info(f"sent task {self._initial_task!r} on {graph.TASK.name}")
 
     def _on_sim_diagnostics(self, message: SimDiagnostics) -> None:
         with self._lock:

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.bag.exceptions import BagError
 from ltl_locomotion.bag.reader import iter_messages
 from ltl_locomotion.config_paths import resolve_environment
@@ -34,10 +35,11 @@ from ltl_planner.environment.environment import Environment
 from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.monitor import TaskMonitor
 
-REPORT_TOPICS = (
-    "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/sim/com", "/sim/diagnostics",
-    "/controller/diagnostics", "/task/progress", "/clock", "/planner/environment", "/controller/step_report",
-)
+REPORT_TOPICS = tuple(topic.name for topic in (
+    graph.PLANNER_STATUS, graph.PLAN_FOOTSTEPS, graph.PLAN_COM_TRAJECTORY, graph.SIM_COM, graph.SIM_DIAGNOSTICS,
+    graph.CONTROLLER_DIAGNOSTICS, graph.TASK_PROGRESS, graph.CLOCK, graph.PLANNER_ENVIRONMENT,
+    graph.CONTROLLER_STEP_REPORT,
+))
 # /sim/diagnostics reports the closest leg distance of the ticks since its previous report, this long [s].
 SIM_DIAGNOSTICS_PERIOD_S = 0.1
 
@@ -71,27 +73,27 @@ def read_run(bag_path: str) -> RunRecord:
 
     record = RunRecord()
     for topic, _type_name, log_time_ns, message in iter_messages(bag_path, REPORT_TOPICS):
-        if topic == "/sim/com":
+        if topic == graph.SIM_COM.name:
             record.com_time_s.append(_stamp_s(message.header))
             record.com_position_in_world.append((message.point.x, message.point.y, message.point.z))
-        elif topic == "/controller/diagnostics":
+        elif topic == graph.CONTROLLER_DIAGNOSTICS.name:
             record.controller.append(message)
-        elif topic == "/clock":
+        elif topic == graph.CLOCK.name:
             record.clock_sim_s.append(message.clock.sec + 1e-9 * message.clock.nanosec)
             record.clock_log_s.append(log_time_ns * 1e-9)
-        elif topic == "/planner/status":
+        elif topic == graph.PLANNER_STATUS.name:
             record.statuses.append(message)
-        elif topic == "/plan/footsteps":
+        elif topic == graph.PLAN_FOOTSTEPS.name:
             record.footsteps = message
-        elif topic == "/plan/com_trajectory":
+        elif topic == graph.PLAN_COM_TRAJECTORY.name:
             record.com_plan = message
-        elif topic == "/sim/diagnostics":
+        elif topic == graph.SIM_DIAGNOSTICS.name:
             record.sim_diagnostics.append(message)
-        elif topic == "/task/progress":
+        elif topic == graph.TASK_PROGRESS.name:
             record.progress.append(message)
-        elif topic == "/planner/environment":
+        elif topic == graph.PLANNER_ENVIRONMENT.name:
             record.environment = _environment_description(message.data)
-        elif topic == "/controller/step_report":
+        elif topic == graph.CONTROLLER_STEP_REPORT.name:
             record.step_reports.append(message)
     return record
 
@@ -267,7 +269,7 @@ def run_end(record: RunRecord) -> dict:
 def summarise(record: RunRecord, bag_path: str, environment=None, offline=None) -> dict:
     """The JSON summary of one run."""
     if not record.statuses and record.footsteps is None:
-        raise BagContentError(bag_path, "/planner/status or /plan/footsteps message")
+        raise BagContentError(bag_path, f"{graph.PLANNER_STATUS.name} or {graph.PLAN_FOOTSTEPS.name} message")
     final_status = next((s for s in reversed(record.statuses) if s.state != "planning"), None)
     status = final_status or (record.statuses[-1] if record.statuses else None)
     fall = next((d for d in record.sim_diagnostics if d.fell), None)
@@ -340,7 +342,7 @@ def main(argv=None) -> int:
             if options.env:
                 environment_path, environment_source = resolve_environment(options.env), "--env"
             else:
-                environment_path, environment_source = recorded_environment_path(record), "/planner/environment"
+                environment_path, environment_source = recorded_environment_path(record), graph.PLANNER_ENVIRONMENT.name
             environment = Environment.from_yaml(environment_path)
             offline, states = offline_verdict(record, environment)
         summary = summarise(record, options.bag, environment, offline)

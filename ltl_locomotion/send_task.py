@@ -10,9 +10,9 @@ import sys
 import time
 
 import rclpy
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion_msgs.msg import PlannerStatus
 
 FINAL_STATES = ("succeeded", "infeasible", "rejected", "failed", "preempted")
@@ -51,11 +51,10 @@ def main(argv: list | None = None) -> int:
         if message.state in FINAL_STATES:
             final.append(message)
 
-    status_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    publisher = node.create_publisher(String, "/task", 10)
+    publisher = node.create_publisher(graph.TASK.message_type, graph.TASK.name, graph.DEFAULT_QOS)
     # Transient local: even a `rejected` that comes back within a millisecond is not missed.
-    subscription = node.create_subscription(PlannerStatus, "/planner/status", on_status, status_qos)
+    status = graph.PLANNER_STATUS
+    subscription = node.create_subscription(status.message_type, status.name, on_status, status.qos)
     try:
         deadline = time.monotonic() + options.timeout
         while publisher.get_subscription_count() == 0 or subscription.get_publisher_count() == 0:

@@ -14,6 +14,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
+from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.bag.graph_subscriber_node import message_class
 from ltl_locomotion.bag.keyboard import PAUSE_TOGGLE, PLAY_NEXT, TerminalKeyboard
 from ltl_locomotion.bag.playback_schedule import PlaybackClock, PlaybackOptions, remapped
@@ -75,8 +76,8 @@ class ReplayNode(Node):
             )
         self.clock_publisher = None
         if options.clock_hz is not None:
-            self.clock_publisher = self.create_publisher(Clock, "/clock", QoSProfile(depth=1,
-                                                                                     reliability=ReliabilityPolicy.RELIABLE))
+            self.clock_publisher = self.create_publisher(graph.CLOCK.message_type, graph.CLOCK.name,
+                                                         QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self.published_count = 0
 
     #: Extra wait after every publisher has matched [s]. DDS discovery is two-sided: our writer
