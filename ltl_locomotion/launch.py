@@ -1,7 +1,7 @@
 """``ltl_launch``: start the node graph as processes, like ``ros2 launch`` does, and supervise it.
 
     ltl_launch --env env1 [--task F] [--record PATH.mcap] [--gui] [--until-done] [--timeout SIM_S] [--foxglove]
-               [--domain-id N] [--real-time | --no-real-time]
+               [--domain-id N] [--real-time | --no-real-time] [--gait robot_paced|as_planned]
 
 Each node runs as ``python -m <module> --ros-args -r __node:=NAME -p use_sim_time:=true
 --params-file config/params/NAME.yaml [-p ...]``, so the same command line starts it alone.
@@ -13,6 +13,9 @@ The graph talks on one ROS domain (``--domain-id``, default ``$ROS_DOMAIN_ID`` o
 (ltl_locomotion.ros_domain) for as long as it runs: a second graph of this project started on the
 same domain is refused, naming a free one, since the two would otherwise exchange /task, /plan/*
 and /clock as if they were one graph.
+
+``--gait`` sets the ``gait`` parameter of sim_node and controller_node together (the two must
+agree, docs/graph.md); a ``--param NODE.gait:=...`` after it still overrides one node's.
 """
 
 import argparse
@@ -33,6 +36,7 @@ from ltl_locomotion.launch_watch_node import LaunchWatchNode
 from ltl_locomotion.process_supervisor import ProcessSpec, Supervisor
 from ltl_locomotion.ros_domain import check_domain_id, holder_pid, lease_free_domain, try_lease
 from ltl_locomotion.run_outcome import EXIT_FAILURE, EXIT_SUCCESS, decide
+from qp_controller.gait.conversion import GAITS
 
 # Node name -> module whose main() runs it.
 NODE_MODULES = {
@@ -41,6 +45,8 @@ NODE_MODULES = {
     "sim_node": "sim_bridge.sim_node",
     "controller_node": "qp_controller.controller_node",
 }
+# The nodes whose gait must agree (--gait sets both).
+GAIT_NODES = ("sim_node", "controller_node")
 RECORDER_MODULE = "ltl_locomotion.bag.record"
 FOXGLOVE_MODULE = "ltl_locomotion.bag.foxglove_bridge"
 # A dead node must be noticed well within the 2 s bound of issue 7.
@@ -101,6 +107,9 @@ def build_graph(options: argparse.Namespace, domain_id: int = 0) -> list:
                      "real_time": bool(options.gui if options.real_time is None else options.real_time)},
         "controller_node": {"environment": str(environment_path)},
     }
+    if options.gait is not None:
+        for node_name in GAIT_NODES:
+            per_node_parameters[node_name]["gait"] = options.gait
     for override in options.param:
         node_name, _, assignment = override.partition(".")
         name, separator, value = assignment.partition(":=")
@@ -180,6 +189,8 @@ def parse_arguments(argv: list | None) -> argparse.Namespace:
     parser.add_argument("--plan-timeout", type=float, default=120.0, metavar="WALL_SECONDS",
                         help="with --until-done: fail when no plan has succeeded after this wall time")
     parser.add_argument("--foxglove", action="store_true", help="serve the graph on ws://127.0.0.1:8765")
+    parser.add_argument("--gait", choices=GAITS, default=None,
+                        help="the gait of both sim_node and controller_node (default: their parameter files')")
     parser.add_argument("--param", action="append", default=[], metavar="NODE.NAME:=VALUE",
                         help="override one node parameter (repeatable), e.g. sim_node.command_timeout_s:=0.02")
     parser.add_argument("--nodes", default=None, help="debugging: start only these nodes, comma-separated")

@@ -22,6 +22,34 @@ def test_every_node_gets_the_graph_domain():
         assert spec.environment["ROS_DOMAIN_ID"] == "7", spec.name
 
 
+@pytest.mark.parametrize("gait", ["robot_paced", "as_planned"])
+def test_gait_sets_the_gait_of_the_simulator_and_the_controller(gait):
+    for node_name in ("sim_node", "controller_node"):
+        assert f"gait:='{gait}'" in _node_argv(["--gait", gait], node_name), node_name
+    for node_name in ("planner_node", "task_monitor"):
+        assert not any(argument.startswith("gait:=") for argument in _node_argv(["--gait", gait], node_name))
+
+
+def test_without_gait_both_nodes_keep_their_parameter_files_gait():
+    for node_name in ("sim_node", "controller_node"):
+        assert not any(argument.startswith("gait:=") for argument in _node_argv([], node_name)), node_name
+
+
+def test_a_param_after_gait_overrides_one_node():
+    argv = ["--gait", "robot_paced", "--param", "controller_node.gait:=as_planned"]
+    assert "gait:='robot_paced'" in _node_argv(argv, "sim_node")
+    assert "gait:='as_planned'" in _node_argv(argv, "controller_node")
+
+
+def test_an_unknown_gait_is_refused_naming_the_allowed_ones(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        parse_arguments(["--env", "test_small", "--gait", "walking"])
+    assert exit_info.value.code == 2
+    error = capsys.readouterr().err
+    assert "argument --gait: invalid choice: 'walking' (choose from " in error, error
+    assert "robot_paced" in error and "as_planned" in error, error
+
+
 def test_with_record_the_task_waits_for_the_recorder_on_the_started_nodes_topics():
     options = parse_arguments(["--env", "test_small", "--record", "run.mcap", "--nodes", "planner_node"])
     assert watched_readers(options) == (
