@@ -40,9 +40,6 @@ REPORT_TOPICS = tuple(topic.name for topic in (
     graph.CONTROLLER_DIAGNOSTICS, graph.TASK_PROGRESS, graph.CLOCK, graph.PLANNER_ENVIRONMENT,
     graph.CONTROLLER_STEP_REPORT,
 ))
-# /sim/diagnostics reports the closest leg distance of the ticks since its previous report, this long [s].
-SIM_DIAGNOSTICS_PERIOD_S = 0.1
-
 
 def _stamp_s(header) -> float:
     return header.stamp.sec + 1e-9 * header.stamp.nanosec
@@ -179,16 +176,19 @@ def _leg_distance(diagnostics) -> float:
 def step_evidence(record: RunRecord) -> list[dict]:
     """One dict per /controller/step_report (names as qp_controller.step_report.StepReport), with
     ``leg_terrain_distance_m``: the least /sim/diagnostics min_leg_terrain_distance_m among the
-    reports whose window (the SIM_DIAGNOSTICS_PERIOD_S before their stamp) overlaps the step,
-    from the previous touchdown to this one (None: no leg within the simulator's search distance).
-    inf and NaN become None."""
-    windows = [(_stamp_s(d.header), _leg_distance(d)) for d in record.sim_diagnostics]
+    reports whose window overlaps the step, from the previous touchdown to this one (None: no leg
+    within the simulator's search distance). A report covers the ticks since the report before it,
+    so its window is read from the bag, whatever diagnostics period the run used. inf and NaN
+    become None."""
+    stamps = [_stamp_s(d.header) for d in record.sim_diagnostics]
+    windows = [(start_s, stamp_s, _leg_distance(d))
+               for start_s, stamp_s, d in zip([-np.inf, *stamps[:-1]], stamps, record.sim_diagnostics)]
     steps = []
     previous_s = -np.inf
     for message in record.step_reports:
         time_s = _stamp_s(message.header)
-        near = [distance for stamp_s, distance in windows
-                if previous_s < stamp_s < time_s + SIM_DIAGNOSTICS_PERIOD_S and np.isfinite(distance)]
+        near = [distance for start_s, stamp_s, distance in windows
+                if stamp_s > previous_s and start_s < time_s and np.isfinite(distance)]
         steps.append({
             "touchdown_index": int(message.touchdown_index),
             "time_s": time_s,

@@ -10,7 +10,6 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ltl_planner.environment.environment import Environment
 from ltl_planner.messages import WORLD_FRAME_ID, box_marker
 
 # Region colour names of environment files, RGB in [0, 1].
@@ -40,9 +39,6 @@ _OBSTACLE_RGBA = (0.25, 0.25, 0.25, 0.95)
 _REGION_ALPHA = 0.45
 _REGION_THICKNESS_M = 0.01
 
-
-# The environment loader is Environment.from_yaml; this name stays for the nodes that still call it.
-load_environment = Environment.from_yaml
 
 
 def colour_rgb(colour: str) -> tuple:

@@ -12,10 +12,11 @@ from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
+from ltl_locomotion import graph_contract
 from ltl_locomotion_msgs.msg import ComSample, ComTrajectory, Footstep, FootstepPlan, PlannerStatus
 from ltl_planner.plan_outcome import LEFT, RIGHT, PlanOutcome
 
-WORLD_FRAME_ID = "world"
+WORLD_FRAME_ID = graph_contract.WORLD_FRAME_ID
 # Distinct colours for automaton states q = 0, 1, 2, ... so the CoM path shows task progress.
 _STATE_PALETTE = (
     (0.12, 0.47, 0.71),

@@ -36,8 +36,9 @@ from ltl_locomotion.parameters_node import declare, declare_default, params_file
 from ltl_locomotion.stop_signals import install_stop_handlers
 from ltl_locomotion_msgs.msg import StepBoundary
 from ltl_planner import messages
+from ltl_planner.environment.environment import Environment
 from ltl_planner.environment.footholds import DEFAULT_FOOTHOLD_MODEL, FOOTHOLD_FIELD_RULES, FootholdModel
-from ltl_planner.environment_markers import environment_markers, load_environment
+from ltl_planner.environment_markers import environment_markers
 from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.plan_outcome import FAILED, PLANNING, PREEMPTED, REJECTED, SUCCEEDED, PlanOutcome
 from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
@@ -130,7 +131,7 @@ class PlannerNode(Node):
                 "pass an existing path or a name such as env1",
             ) from error
         # Loaded here too, not only in the worker: a half-valid world stops the node at start.
-        self._environment = load_environment(environment_path)
+        self._environment = Environment.from_yaml(environment_path)
 
         publisher = lambda topic: self.create_publisher(topic.message_type, topic.name, topic.qos)  # noqa: E731
         self._status_publisher = publisher(graph.PLANNER_STATUS)

@@ -24,7 +24,7 @@ from ltl_locomotion.parameters_node import declare_default
 from ltl_locomotion.take_loop_node import TakeLoop
 from ltl_locomotion_msgs.msg import FootstepPlan, TaskProgress
 from ltl_planner.automaton import AutomatonError, translate
-from ltl_planner.environment_markers import load_environment
+from ltl_planner.environment.environment import Environment
 from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.monitor import PENDING, TaskMonitor
 
@@ -54,7 +54,7 @@ class TaskMonitorNode(Node):
         declare_default(self, DEFAULTS, "sample_stride", "every n-th CoM sample, n >= 1",
                         rule=lambda value: value >= 1, rule_text=">= 1")
 
-        self._environment = load_environment(resolve_environment(str(self.get_parameter("environment").value)))
+        self._environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
         self._sample_stride = max(1, int(self.get_parameter("sample_stride").value))
         self._progress_publisher = self.create_publisher(graph.TASK_PROGRESS.message_type, graph.TASK_PROGRESS.name,
                                                          graph.TASK_PROGRESS.qos)

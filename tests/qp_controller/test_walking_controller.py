@@ -5,10 +5,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from ltl_locomotion.walk import flat_scenario, standing_posture
+from ltl_locomotion.walk import flat_scenario
 from qp_controller.gait.walked_plan import with_balance_steps
 from qp_controller.plan import FEET
-from qp_controller.robot_model import load_robot_model
+from qp_controller.robot_model import load_robot_model, standing_posture
 from qp_controller.walking_controller import ControllerConfig, WalkingController
 from sim_bridge.pybullet_backend import PyBulletBackend
 
