@@ -55,8 +55,9 @@ them): on one level the midpoint (position and heading interpolated at 0.5, as t
 computes them) and p_k+1; a step that changes level is one robot step to p_k+1 (no contact on
 the riser), or, when it rises or drops at least step_to_rise_m, it is walked step-to: p_k again
 where the feet do not stand together there yet, then p_k+1 twice (one foot steps up or down, the
-other joins it), so no swing is longer than the planner step. Which foot stands on which contact depends on the conversion's history, so the
-planner checks both feet at every contact and both assignments of every step.
+other joins it), so no swing is longer than the planner step. Which foot stands on which
+contact depends on the conversion's history, so the planner checks both feet at every contact and
+both assignments of every step.
 
 Why these numbers (docs/planner.md, ../shared/walking-diagnosis.md): the URDF's foot is a 1 cm
 sphere and its hips are 0.2 m apart; the shank's collision cylinder (radius 0.02 m) starts
@@ -231,8 +232,10 @@ def _side(side) -> int:
     return int(side)
 
 
-def foot_position_in_world(line_point_xy, heading_rad: float, side, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> tuple:
-    """Foot (x, y) [m] half the step width to ``side`` (LEFT +1 / RIGHT -1) of the line point, across ``heading_rad``."""
+def foot_position_in_world(line_point_xy, heading_rad: float, side,
+                           model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> tuple:
+    """Foot (x, y) [m] half the step width to ``side`` (LEFT +1 / RIGHT -1) of the line point, across
+    ``heading_rad``."""
     s = _side(side)
     half = model.half_width_m
     x, y = float(line_point_xy[0]), float(line_point_xy[1])
@@ -439,7 +442,8 @@ def _foothold_violation(fm: FootholdMap, x: float, y: float, level_height_m: flo
 
 def foothold_admissible(env, foothold_in_world_xy, level_height_m: float,
                         model: FootholdModel = DEFAULT_FOOTHOLD_MODEL, line_point_xy=None) -> FootholdCheck:
-    """Whether a foot may stand at ``foothold_in_world_xy`` on the level ``level_height_m`` (rules in the module docstring).
+    """Whether a foot may stand at ``foothold_in_world_xy`` on the level ``level_height_m`` (rules in the
+    module docstring).
 
     ``line_point_xy``: the contact's line point, for the slope allowance of off_level on a ramp
     (default: the foothold itself, no allowance).
@@ -485,8 +489,9 @@ def lateral_separation_check(stance_in_world_xy, landing_in_world_xy, landing_he
         foot = "left" if s == LEFT else "right"
         return _fail("crossed", lateral, model.lateral_separation_min_m,
                      f"{foot} foot landing at {_xy(float(landing_in_world_xy[0]), float(landing_in_world_xy[1]))} is "
-                     f"{lateral:.3f} m to its side of the stance foot at {_xy(float(stance_in_world_xy[0]), float(stance_in_world_xy[1]))} "
-                     f"in the landing heading's frame; the rule crossed needs >= {model.lateral_separation_min_m:.3f} m: "
+                     f"{lateral:.3f} m to its side of the stance foot at "
+                     f"{_xy(float(stance_in_world_xy[0]), float(stance_in_world_xy[1]))} in the landing heading's "
+                     f"frame; the rule crossed needs >= {model.lateral_separation_min_m:.3f} m: "
                      "turn less on this step or make it shorter")
     return OK
 
@@ -538,8 +543,10 @@ def segment_box_distance(ax, ay, bx, by, x0, y0, x1, y1) -> float:
     return d
 
 
-def swing_path_check(env, start_in_world_xy, end_in_world_xy, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
-    """Rule swing_obstacle: the straight top-view path of a swing foot keeps obstacle_clearance_m from every obstacle."""
+def swing_path_check(env, start_in_world_xy, end_in_world_xy,
+                     model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
+    """Rule swing_obstacle: the straight top-view path of a swing foot keeps obstacle_clearance_m from every
+    obstacle."""
     fm = foothold_map(env, model)
     ax, ay = float(start_in_world_xy[0]), float(start_in_world_xy[1])
     bx, by = float(end_in_world_xy[0]), float(end_in_world_xy[1])
@@ -547,8 +554,9 @@ def swing_path_check(env, start_in_world_xy, end_in_world_xy, model: FootholdMod
         d = segment_box_distance(ax, ay, bx, by, ox0, oy0, ox1, oy1)
         if d < model.obstacle_clearance_m:
             return _fail("swing_obstacle", d, model.obstacle_clearance_m,
-                         f"swing {_xy(ax, ay)} -> {_xy(bx, by)} passes {d:.3f} m from obstacle '{env.obstacles[k].name}'; "
-                         f"the rule swing_obstacle needs >= {model.obstacle_clearance_m:.3f} m: keep the path away from it")
+                         f"swing {_xy(ax, ay)} -> {_xy(bx, by)} passes {d:.3f} m from obstacle "
+                         f"'{env.obstacles[k].name}'; the rule swing_obstacle needs >= "
+                         f"{model.obstacle_clearance_m:.3f} m: keep the path away from it")
     return OK
 
 

@@ -99,9 +99,6 @@ class SuccessorGenerator:
         clearance = env.robot.clearance_m
         inner = env.bounds.inflated(-clearance)
         self.inner = (inner.min_xy[0], inner.min_xy[1], inner.max_xy[0], inner.max_xy[1])
-        boxes = [o.box.inflated(clearance) for o in env.obstacles]
-        self.obstacle_lo = np.array([b.min_xy for b in boxes]).reshape(-1, 2)
-        self.obstacle_hi = np.array([b.max_xy for b in boxes]).reshape(-1, 2)
         box_regions = [(i, r) for i, p in enumerate(propositions) for r in env.regions_of(p)
                        if isinstance(r.shape, AxisBox)]
         self.region_lo = np.array([r.shape.min_xy for _, r in box_regions]).reshape(-1, 2)
@@ -113,6 +110,7 @@ class SuccessorGenerator:
         self._templates = {}
         self._feet = None
         self._actions = None
+        boxes = [o.box.inflated(clearance) for o in env.obstacles]
         self.obstacle_boxes = [(b.min_xy[0], b.min_xy[1], b.max_xy[0], b.max_xy[1]) for b in boxes]
         # (bit, bounding box, Polygon or None for an exact axis box) of every region of the formula.
         self.region_tests = []
@@ -133,17 +131,6 @@ class SuccessorGenerator:
         for bit, polygon in self.polygon_regions:
             masks = masks | (polygon.contains(xs, ys).astype(np.int64) * bit)
         return masks
-
-    def collides(self, xs, ys) -> bool:
-        """Any sample outside the world (less clearance) or inside an inflated obstacle."""
-        x0, y0, x1, y1 = self.inner
-        if xs.min() < x0 or xs.max() > x1 or ys.min() < y0 or ys.max() > y1:
-            return True
-        if not len(self.obstacle_lo):
-            return False
-        hit = ((xs[:, None] >= self.obstacle_lo[:, 0]) & (xs[:, None] <= self.obstacle_hi[:, 0])
-               & (ys[:, None] >= self.obstacle_lo[:, 1]) & (ys[:, None] <= self.obstacle_hi[:, 1]))
-        return bool(hit.any())
 
     def keyframes(self, node: SearchNode) -> dict:
         """Theta_k at the node grouped by trajectory: {(l, v1, z1, z_zeta): [keyframes differing in dpsi]}."""

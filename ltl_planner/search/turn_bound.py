@@ -121,19 +121,6 @@ class TurnBound:
                     best = turn + gap
         return self.cost_per_rad * best
 
-    def _box_turn(self, x, y, heading_rad, box) -> float:
-        x0, y0, x1, y1 = box
-        if x0 <= x <= x1 and y0 <= y <= y1:
-            return 0.0
-        c, s = math.cos(heading_rad), math.sin(heading_rad)
-        if _ray_hits_box(x, y, c, s, x0, y0, x1, y1):
-            return 0.0
-        best = math.pi
-        for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1)):
-            dx, dy = cx - x, cy - y
-            best = min(best, abs(math.atan2(c * dy - s * dx, c * dx + s * dy)))
-        return best
-
     def value(self, q: int, x: float, y: float, heading_rad: float) -> float:
         """R_00 delta_min times the smallest angle from ``heading_rad`` to a box of T_q [cost]."""
         boxes = self.boxes[q]

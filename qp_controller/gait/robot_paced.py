@@ -109,7 +109,8 @@ def model_paced_plan(
     c0 = contacts[0]
     time_s = INITIAL_DOUBLE_SUPPORT_S if replacing_from is None else 0.0
     other_xyz = foot_xyz(c0, other) if replacing_from is None else np.array(replacing_from, dtype=float).reshape(3)
-    footsteps = [Footstep(other, other_xyz, c0.heading, 0.0), Footstep(first_foot, foot_xyz(c0, first_foot), c0.heading, time_s)]
+    footsteps = [Footstep(other, other_xyz, c0.heading, 0.0),
+                 Footstep(first_foot, foot_xyz(c0, first_foot), c0.heading, time_s)]
     for i in range(1, len(contacts)):
         previous, contact = contacts[i - 1], contacts[i]
         foot = FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0]
@@ -203,7 +204,8 @@ def robot_paced_plan(
     other = FEET[1] if first_foot == FEET[0] else FEET[0]
     xyz0, h0, _ = line[0]
     time_s = INITIAL_DOUBLE_SUPPORT_S if replacing_from is None else 0.0
-    other_xyz = foot_xyz(xyz0, h0, other) if replacing_from is None else np.array(replacing_from, dtype=float).reshape(3)
+    other_xyz = (foot_xyz(xyz0, h0, other) if replacing_from is None
+                 else np.array(replacing_from, dtype=float).reshape(3))
     footsteps = [Footstep(other, other_xyz, h0, 0.0), Footstep(first_foot, foot_xyz(xyz0, h0, first_foot), h0, time_s)]
     for (previous, _, _), (xyz, heading, duration) in zip(line[:-1], line[1:]):
         foot = FEET[1] if footsteps[-1].foot == FEET[0] else FEET[0]

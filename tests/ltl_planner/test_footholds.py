@@ -10,11 +10,27 @@ import pytest
 
 from ltl_planner.environment import Environment
 from ltl_planner.environment.footholds import (
-    LEFT, RIGHT, Contact, FootholdModel, check_plan, foot_position_in_world, foothold_admissible,
-    foothold_model_from_mapping, lateral_separation_check, load_foothold_model, plan_contacts, plan_footholds,
-    segment_box_distance, step_admissible, step_contacts, swing_path_check,
+    LEFT,
+    RIGHT,
+    Contact,
+    FootholdModel,
+    check_plan,
+    foot_position_in_world,
+    foothold_admissible,
+    foothold_model_from_mapping,
+    lateral_separation_check,
+    load_foothold_model,
+    plan_contacts,
+    plan_footholds,
+    segment_box_distance,
+    step_admissible,
+    step_contacts,
+    swing_path_check,
 )
 from ltl_planner.exceptions import FootholdConfigError
+from ltl_planner.planner import plan
+from ltl_planner.search.compiled import core_available
+from ltl_planner.tasks import load_tasks
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ltl_locomotion"))
 from graph_test_processes import REPOSITORY, private_domain_id, ros_environment  # noqa: E402
@@ -97,7 +113,8 @@ def test_side_drop_needs_the_level_margin(stairs):
 
 def test_a_foot_off_its_contact_level_is_named(stairs):
     check = foothold_admissible(stairs, (2.3, 1.45), 0.15, MODEL)
-    assert check.rule == "off_level" and "stands on terrain at 0.000 m, not on its contact's level 0.150 m" in check.reason
+    assert check.rule == "off_level"
+    assert "stands on terrain at 0.000 m, not on its contact's level 0.150 m" in check.reason
 
 
 def test_obstacle_and_world_edge(stairs):
@@ -176,10 +193,6 @@ def test_model_settings_are_validated_with_file_key_and_fix(tmp_path):
 
 @pytest.mark.parametrize("case", [("env1", "phi1"), ("env1", "phi2"), ("env2", "phi1"), ("env3", "phi1")])
 def test_every_foothold_of_the_shipped_plans_passes_the_model(case):
-    from ltl_planner.planner import plan
-    from ltl_planner.search.compiled import core_available
-    from ltl_planner.tasks import load_tasks
-
     env_name, task = case
     env = Environment.from_yaml(f"config/environments/{env_name}.yaml")
     engine = "compiled" if core_available() else "python"
@@ -208,14 +221,13 @@ def test_every_foothold_of_the_shipped_plans_passes_the_model(case):
 
 
 def test_the_start_feet_are_checked(tmp_path):
-    from ltl_planner.planner import plan
-
     path = tmp_path / "edge.yaml"
     path.write_text(textwrap.dedent(STAIRS).replace("position: [0.5, 2.0]", "position: [1.9, 2.0]"))
     env = Environment.from_yaml(path)
     result = plan(env, "F red", footholds=MODEL)
     assert result.status == "infeasible"
-    assert result.reason.startswith("the start's feet are not admissible: foothold (1.900, 2.100) is 0.100 m from the edge of terrain 0.150 m higher")
+    assert result.reason.startswith("the start's feet are not admissible: foothold (1.900, 2.100) is 0.100 m from "
+                                    "the edge of terrain 0.150 m higher")
     assert plan(env, "F red").status == "succeeded"  # the paper's contact point may start there
 
 
@@ -229,7 +241,8 @@ def test_the_start_feet_are_checked(tmp_path):
 def test_planner_node_refuses_a_bad_foothold_parameter_naming_file_key_and_fix(tmp_path, parameters, expected):
     params = tmp_path / "planner_node.yaml"
     params.write_text(f"planner_node:\n  ros__parameters:\n    {parameters}\n")
-    result = subprocess.run([sys.executable, "-m", "ltl_planner.planner_node", "--ros-args", "--params-file", str(params)],
+    result = subprocess.run([sys.executable, "-m", "ltl_planner.planner_node", "--ros-args",
+                             "--params-file", str(params)],
                             env=ros_environment(private_domain_id(53)), cwd=REPOSITORY, capture_output=True, text=True,
                             timeout=60)
     assert result.returncode == 2, result.stderr
