@@ -14,6 +14,7 @@ from ltl_planner.environment import Environment
 from ltl_planner.environment_markers import environment_markers
 from ltl_planner.plan_outcome import LEFT, REJECTED, RIGHT, PlanOutcome
 from ltl_planner.task_solver import TaskSolver
+from qp_controller.gait import conversion
 from qp_controller.gait.conversion import ConversionSettings, PlanConversionError, walking_plan_from_messages
 
 WORLD = Path(__file__).resolve().parents[2] / "config" / "environments" / "test_small.yaml"
@@ -59,6 +60,11 @@ def test_footstep_messages_name_the_planners_feet_as_footstep_msg_does(outcome):
     assert (Footstep.LEFT, Footstep.RIGHT) == (LEFT, RIGHT)
     assert [step.foot for step in plan.footsteps] == [int(step.foot) for step in outcome.steps]
     assert {step.foot for step in plan.footsteps} == {Footstep.LEFT, Footstep.RIGHT}
+
+
+def test_the_controllers_conversion_reads_the_feet_as_footstep_msg_names_them():
+    # The conversion is a core and reads /plan/footsteps by its fields, so it keeps the message's values.
+    assert (conversion.LEFT, conversion.RIGHT) == (Footstep.LEFT, Footstep.RIGHT)
 
 
 def test_plan_markers_replace_the_previous_plan_and_colour_the_path_by_state(outcome):
