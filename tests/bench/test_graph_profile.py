@@ -38,6 +38,11 @@ def test_descendants_and_roles_come_from_the_process_tree():
         grandchild = int(child.stdout.readline())
         tree = descendants(os.getpid())
         assert child.pid in tree and grandchild in tree
+        # Until its interpreter has exec'd (twice: the ROS wheels' bootstrap re-executes it), the
+        # grandchild's command line is its parent's: wait for it rather than read it once.
+        deadline = time.monotonic() + 30.0
+        while role_of(grandchild) != "sim_node" and time.monotonic() < deadline:
+            time.sleep(0.05)
         assert role_of(grandchild) == "sim_node"
         assert role_of(child.pid) is None
     finally:
