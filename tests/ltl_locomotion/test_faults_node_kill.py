@@ -48,12 +48,13 @@ def test_sigkill_of_a_node_during_a_recorded_run_is_named_and_the_bag_stays_read
     assert code != 0, text[-2000:]
     assert f"required node {victim} died with exit code -9 (SIGKILL)" in text
     survivors = [name for name in NODES if name != victim]
-    exits = [line for line in text.splitlines() if "exited with exit code" in line or "sending SIG" in line]
+    # The launcher's own lines, joined: a string message is shown whole (pytest shortens a list's repr).
+    launcher_lines = "\n".join(line for line in text.splitlines() if "[launch]" in line or "ltl_launch:" in line)
     for name in survivors:
-        # Stopped by the launcher's SIGINT, not by SIGTERM/SIGKILL escalation (the exit lines only:
-        # the whole log is too long for the assertion message to show them).
-        assert any(f"{name} exited with exit code {c}" in line for line in exits for c in ("0", "130")), (name, exits)
-    assert "sending SIGKILL" not in text, exits
+        # Stopped by the launcher's SIGINT, not by SIGTERM/SIGKILL escalation.
+        assert any(f"{name} exited with exit code {c}" in line
+                   for line in launcher_lines.splitlines() for c in ("0", "130")), f"{name}:\n{launcher_lines}"
+    assert "sending SIGKILL" not in text, launcher_lines
 
     summary = read_summary(str(bag))
     assert summary.complete == (victim != "recorder"), (victim, summary.complete)
