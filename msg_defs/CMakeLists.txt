@@ -17,6 +17,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SimDiagnostics.msg"
   "msg/StepBoundary.msg"
   "msg/StepReport.msg"
+  "msg/SimState.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 
