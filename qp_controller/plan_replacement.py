@@ -5,10 +5,12 @@ plan until the next touchdown of ``plan.footsteps[1].foot`` (the new plan's stan
 touchdown numbered ``touchdown_index`` when one is given, and from the next tick walks ``plan``:
 its time is set so that this touchdown is ``plan.footsteps[1].touchdown_time_s`` (the end of the
 new plan's initial double support), so single support on the new stance foot continues without a
-pause and the swing foot heads for ``plan.footsteps[2]``. Everything the feedback has learnt
-(prediction bias, placement integral) is kept; the stance and swing-start positions are the
-measured ones, not the plan's, so a plan that starts a few cm from where the feet really are is
-absorbed by the step-to-step law.
+pause and the swing foot heads for ``plan.footsteps[2]``; with a double support between steps
+(``step_double_support_s``) that touchdown's double support is held on the current plan and the
+swing starts at its lift-off (no step boundary is predicted, nor another plan taken, meanwhile).
+Everything the feedback has learnt (prediction bias, placement integral) is kept; the stance and
+swing-start positions are the measured ones, not the plan's, so a plan that starts a few cm from
+where the feet really are is absorbed by the step-to-step law.
 
 ``WalkingController.step_boundary_ahead(time_s, lead_s)`` says where the robot will stand at the
 first touchdown at least ``lead_s`` from now: the start a planner needs for a plan that is to take

@@ -157,18 +157,23 @@ class WalkingController:
         StepBoundary.touchdown_index) when given. A plan queued earlier and not yet switched to is
         dropped.
 
+        With a double support between steps (``step_double_support_s`` > 0) the switch touchdown's
+        double support is held on the current plan (same feet, same stance) and the new plan takes
+        over at its lift-off, its time set as without one (the touchdown is footsteps[1]'s time).
+
         Raises:
-            PlanError: no plan loaded yet (give the first one to reset()), a controller with a
-                double support between steps (``step_double_support_s`` > 0: not supported), or ``touchdown_index``
-                has passed, is not a touchdown of ``plan.footsteps[1].foot``, or is not one after
-                which the current plan is still walking.
+            PlanError: no plan loaded yet (give the first one to reset()), a switch under way (the
+                double support after the switch touchdown), or ``touchdown_index`` has passed, is
+                not a touchdown of ``plan.footsteps[1].foot``, or is not one after which the current
+                plan is still walking.
         """
         if self._walked is None:
             raise PlanError("replace_plan() before reset(); give the first plan to reset()")
-        if self.config.step_double_support_s > 0.0:
+        if self._switch_time_s is not None:
             raise PlanError(
-                f"replace_plan() with step_double_support_s = {self.config.step_double_support_s} s: a plan switch "
-                "happens at a touchdown into single support; use step_double_support_s = 0"
+                f"replace_plan() while the switch at the touchdown of t = {self._switch_time_s:.3f} s is under way "
+                f"(its double support of step_double_support_s = {self.config.step_double_support_s} s); "
+                "plan from a step boundary of the new plan (step_boundary_ahead after its lift-off)"
             )
         if touchdown_index is not None:
             check_switch_touchdown(self._walked, self._clock, len(self._touchdowns), plan, touchdown_index)
@@ -204,18 +209,20 @@ class WalkingController:
     def step_boundary_ahead(self, time_s: float, lead_s: float = 0.0) -> StepBoundary | None:
         """The first upcoming touchdown expected at or after simulator time ``time_s + lead_s`` [s]
         after which the current plan is still walking (so a plan can take over there), or None
-        (no plan, stop state after stop(), fallen, or no such touchdown left); see
+        (no plan, stop state after stop(), fallen, no such touchdown left, or a switch under way:
+        the new plan's boundaries come from its lift-off on); see
         qp_controller.gait.step_boundary.step_boundary_ahead for the footholds it predicts."""
-        if self._walked is None:
+        if self._walked is None or self._switch_time_s is not None:
             return None
         return step_boundary_ahead(self.config, self._walked, self._clock, self._plan_start_s, len(self._touchdowns),
                                    self._stance_position, self._swing_target, self._lip, self._corrections, time_s,
                                    lead_s)
 
     def _queue_switch_if_due(self, landed_foot: str, t: float) -> None:
-        """At a touchdown while walking: switch to the pending plan on the next tick if this is its boundary."""
+        """At a touchdown while walking: switch to the pending plan if this is its boundary, on the
+        next tick (single support) or at the lift-off after this touchdown's double support."""
         pending = self._pending_plan
-        if pending is None or not self._clock.in_single_support:
+        if pending is None or not (self._clock.in_single_support or self._clock.between_steps):
             return
         if self._pending_touchdown_index is None:
             due = pending.footsteps[1].foot == landed_foot
@@ -224,8 +231,10 @@ class WalkingController:
         if due:
             self._switch_time_s = t + self._plan_start_s  # simulator time of this touchdown
 
-    def _switch(self, touchdown_time_s: float) -> None:
-        """Walk the pending plan from its touchdown at simulator time ``touchdown_time_s`` [s] on, in single support."""
+    def _switch(self, touchdown_time_s: float, lift_off_time_s: float | None = None) -> None:
+        """Walk the pending plan from its touchdown at simulator time ``touchdown_time_s`` [s] on, in
+        single support: from that touchdown, or, after a double support between steps, from the
+        lift-off at simulator time ``lift_off_time_s`` [s] (the step still begins at the touchdown)."""
         plan = self._pending_plan
         self._pending_plan = None
         self._pending_touchdown_index = None
@@ -238,7 +247,11 @@ class WalkingController:
         self._plan_start_s = touchdown_time_s - t_new
         self._steps_completed = 0
         self._corrections = replace(self._corrections, last_prediction_in_world=None)
-        self._clock = replace(self._clock, step_index=2).lifted_off(t_new)
+        if lift_off_time_s is None:
+            self._clock = replace(self._clock, step_index=2).lifted_off(t_new)
+        else:
+            self._clock = replace(self._clock, step_index=2, step_start_s=t_new).lifted_off(
+                lift_off_time_s - self._plan_start_s, keep_step_start=True)
         self._start_swing()
 
     # ------------------------------------------------------------------ stop, fall, safe command
@@ -270,7 +283,7 @@ class WalkingController:
         start = time.perf_counter()
         if self._walked is None:
             raise StateError("plan", None)
-        if self._switch_time_s is not None:
+        if self._switch_time_s is not None and self._clock.in_single_support:
             # The pending plan's touchdown was on the previous tick: no tick mixes the two plans' clocks.
             self._switch(self._switch_time_s)
             self._switch_time_s = None
@@ -284,6 +297,11 @@ class WalkingController:
             return self._safe(observation, start, "not_finite")
         terms = compute_model_terms(self.robot, self._data, state)
         t = observation.time_s - self._plan_start_s
+        if self._switch_time_s is not None and self._clock.lift_off_due(self._walked.footsteps, t):
+            # The switch touchdown's double support ends: the new plan lifts the other foot off.
+            self._switch(self._switch_time_s, observation.time_s)
+            self._switch_time_s = None
+            t = observation.time_s - self._plan_start_s
         momentum = pin.computeCentroidalMomentum(self.robot.model, self._momentum_data, state.q, state.v)
         self._lip = measure_lip_state(terms.com_in_world, terms.com_velocity_in_world, np.array(momentum.angular),
                                       self.robot.total_mass_kg, float(self._stance_position[2]),
@@ -358,7 +376,7 @@ class WalkingController:
         self._clock = self._clock.touched_down(t, foot, len(steps), self.config.step_double_support_s)
         if self._clock.in_single_support:
             self._start_swing()
-            self._queue_switch_if_due(foot, t)
+        self._queue_switch_if_due(foot, t)
 
     def _swing_sample(self, t: float) -> SwingSample:
         """The swing target and step timing adapted at plan time ``t`` [s], then the swing reference

@@ -2,6 +2,7 @@
 that turns 0.3 rad is queued after step 3 and taken over at the next touchdown without a fall;
 the footsteps after the switch are the new plan's."""
 
+import re
 from collections.abc import Sequence
 from dataclasses import replace
 
@@ -60,24 +61,48 @@ def lip_plan_from_stance(
     return replace(base, footsteps=tuple(footsteps), com_samples_in_world=samples, terrain_height_m=None)
 
 
-def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown():
+@pytest.mark.parametrize("double_support_s", [0.0, 0.05])
+def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown(double_support_s):
     old = flat_scenario().plan
     # Queued after 3 steps (footsteps 2-4 down, the left foot swinging to footsteps[5]): the new
     # plan starts standing on footsteps[5] and turns 0.3 rad on its second step.
     new = lip_plan_from_stance(old.footsteps[4], old.footsteps[5], [0.3, 0.3, 0.3, 0.15], [0.0, 0.3, 0.0, 0.0])
-    controller = WalkingController(load_robot_model())
+    controller = WalkingController(load_robot_model(), ControllerConfig(step_double_support_s=double_support_s))
     boundaries = []
+    # Per tick after the switch touchdown: (time, phase, boundary ahead is None, switches so far).
+    around_switch = []
+    refusals = []  # replace_plan while the switch is under way
 
     def on_tick(ctrl, observation, diagnostics):
         if ctrl.pending_plan is None and not ctrl.switches and ctrl.steps_completed == 3:
             boundaries.append(ctrl.step_boundary_ahead(observation.time_s))
             ctrl.replace_plan(new)
+        if ctrl.touchdown_count == 4 and len(around_switch) < 100:
+            around_switch.append((observation.time_s, diagnostics.phase,
+                                  ctrl.step_boundary_ahead(observation.time_s) is None, len(ctrl.switches)))
+            if diagnostics.phase == "double_support" and not refusals:
+                with pytest.raises(PlanError) as refused:
+                    ctrl.replace_plan(new)
+                refusals.append(str(refused.value))
 
     result = run_disturbed(controller=controller, end_time_s=4.0, on_tick=on_tick)
     assert not result.fell, result.fall_detail
     assert result.safe_ticks_walking == 0
     assert len(controller.switches) == 1
     switch = controller.switches[0]
+    # Switched at touchdown 4; with a double support the old plan holds it (no boundary predicted
+    # meanwhile, another replace_plan refused) and the new plan lifts off when it ends.
+    holding = [tick for tick in around_switch if tick[1] == "double_support"]
+    assert len(holding) == round(double_support_s / 1e-3) or len(holding) == round(double_support_s / 1e-3) - 1
+    assert all(tick[2] and tick[3] == 0 for tick in holding)
+    walking = [tick for tick in around_switch if tick[3] == 1]
+    assert walking and walking[0][1].startswith("single_support")
+    assert walking[0][0] - switch.time_s == pytest.approx(double_support_s + 1e-3, abs=1.5e-3)
+    assert len(refusals) == (1 if double_support_s > 0.0 else 0)
+    for refusal in refusals:
+        assert re.fullmatch(r"replace_plan\(\) while the switch at the touchdown of t = \d+\.\d{3} s is under way "
+                            r"\(its double support of step_double_support_s = 0\.05 s\); plan from a step "
+                            r"boundary of the new plan \(step_boundary_ahead after its lift-off\)", refusal), refusal
     assert switch.old_plan_steps_completed == 4  # at the very next touchdown
     # The boundary predicted when the plan was queued is the touchdown it switched at.
     boundary = boundaries[0]
@@ -85,7 +110,9 @@ def test_plan_queued_at_step_3_is_walked_from_the_next_touchdown():
     assert boundary.foot == new.footsteps[1].foot == FEET[0]
     assert abs(boundary.time_s - switch.time_s) < 0.1, (boundary.time_s, switch.time_s)
     landed_at_switch = controller.touchdown_positions_in_world[switch.first_new_touchdown_index - 1]
-    assert np.linalg.norm(boundary.position_in_world[:2] - landed_at_switch[:2]) < 0.05
+    # The swing target when queued vs where the foot landed (0.055 m with the double support, which
+    # lands flat10's steps a little shorter).
+    assert np.linalg.norm(boundary.position_in_world[:2] - landed_at_switch[:2]) < 0.05 + double_support_s / 5.0
     stance_offset_m = np.linalg.norm(landed_at_switch - new.footsteps[1].position_in_world)
     assert switch.stance_offset_m == pytest.approx(stance_offset_m)
     assert controller.steps_completed == new.step_count
@@ -165,16 +192,6 @@ def test_step_boundary_needs_a_plan_and_a_walking_controller():
 def test_replace_plan_before_reset_is_refused():
     with pytest.raises(PlanError, match=r"replace_plan\(\) before reset\(\); give the first plan to reset\(\)"):
         WalkingController(load_robot_model()).replace_plan(flat_scenario().plan)
-
-
-def test_replace_plan_needs_single_support_after_each_touchdown():
-    controller = WalkingController(load_robot_model(), ControllerConfig(step_double_support_s=0.05))
-    plan = flat_scenario().plan
-    controller.reset(plan, _Standing())
-    with pytest.raises(PlanError,
-                       match="replace_plan\\(\\) with step_double_support_s = 0.05 s: a plan switch happens at a "
-                                        "touchdown into single support; use step_double_support_s = 0"):
-        controller.replace_plan(plan)
 
 
 def test_replace_plan_at_a_touchdown_checks_the_touchdown():
