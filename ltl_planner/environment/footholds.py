@@ -34,7 +34,10 @@ Rules of one foothold (foot centre f on the level of its contact, heights in wor
     obstacle       f stays obstacle_clearance_m from every obstacle box (foot and shank).
     off_level      the terrain under f is the contact's level (|dz| <= 1e-6 m; on a ramp, the
                    ramp's slope x the distance to the line point).
-    level_edge     f stays foot_radius_m + level_margin_m from every lower terrain (a drop edge).
+    level_edge     f stays drop_edge_distance_m(h) = max(foot_radius_m + level_margin_m,
+                   drop_margin_per_drop * h) from every terrain h lower than its level (a drop edge):
+                   beside a deep drop the step-to-step law keeps room to move the foot outwards (the
+                   controller's guard keeps only foot_radius_m + level_margin_m, RobotFootholds).
     edge_distance  f stays edge_distance_m(h) = step_down_base_m + step_down_per_drop * h (at least
                    the level_edge distance) from every terrain h higher than its level: the riser
                    in front of a step up, the edge stepped over on a step down, a side wall.
@@ -96,6 +99,8 @@ class FootholdModel:
             contact's line point, to its own side of the contact's heading.
         foot_radius_m: radius of the foot's contact sphere [m] (URDF).
         level_margin_m: free level around the foot's sphere before a drop edge [m].
+        drop_margin_per_drop: foot centre to the edge of a drop, per metre of its depth [m/m]
+            (level_edge: at least foot_radius_m + level_margin_m); 0: the same distance to any drop.
         step_down_base_m: edge distance to higher terrain at zero height difference [m].
         step_down_per_drop: growth of that distance per metre of height difference [m/m].
         lateral_separation_min_m: landing foot on its own side of the stance foot by at least this [m].
@@ -111,6 +116,7 @@ class FootholdModel:
     step_width_m: float = 0.2
     foot_radius_m: float = 0.01
     level_margin_m: float = 0.07
+    drop_margin_per_drop: float = 0.0
     step_down_base_m: float = 0.05
     step_down_per_drop: float = 0.5
     lateral_separation_min_m: float = 0.08
@@ -126,8 +132,12 @@ class FootholdModel:
 
     @property
     def drop_edge_distance_m(self) -> float:
-        """Foot centre to a lower level's edge [m]."""
+        """Foot centre to a lower level's edge, at least (any drop depth) [m]."""
         return self.foot_radius_m + self.level_margin_m
+
+    def drop_distance_m(self, drop_m: float) -> float:
+        """Foot centre to the edge of a drop ``drop_m`` deep (rule level_edge) [m]."""
+        return max(self.drop_edge_distance_m, self.drop_margin_per_drop * drop_m)
 
     def edge_distance_m(self, height_difference_m: float) -> float:
         """Foot centre to the edge of terrain ``height_difference_m`` above its level [m]."""
@@ -144,6 +154,8 @@ FOOTHOLD_FIELD_RULES = {
     "step_width_m": ("a number of metres in (0, 1]", 1e-3, 1.0, "the robot's hips are 0.2 m apart"),
     "foot_radius_m": ("a number of metres in [0, 0.2]", 0.0, 0.2, "the URDF's foot sphere is 0.01 m"),
     "level_margin_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.07"),
+    "drop_margin_per_drop": ("a number in [0, 2] (metres per metre of drop depth)", 0.0, 2.0,
+                             "e.g. 0.4 (0.18 m from a 0.45 m drop), 0 for the same distance to any drop"),
     "step_down_base_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.05"),
     "step_down_per_drop": ("a number in [0, 3] (metres per metre of height difference)", 0.0, 3.0, "e.g. 0.5"),
     "lateral_separation_min_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.08"),
@@ -278,7 +290,7 @@ class FootholdMap:
         for row in self.ramp_rows:
             heights += [row[4], row[5]]
         span = (max(heights) - min(heights)) if heights else 0.0
-        self.reach_m = max(model.drop_edge_distance_m, model.edge_distance_m(span)) + 1e-6
+        self.reach_m = max(model.drop_distance_m(span), model.edge_distance_m(span)) + 1e-6
         self._buckets()
 
     def _cells(self) -> list:
@@ -417,6 +429,7 @@ def _foothold_violation(fm: FootholdMap, x: float, y: float, level_height_m: flo
     if fm.bucket_uniform[bucket]:
         return None
     base, per = model.step_down_base_m, model.step_down_per_drop
+    per_drop = model.drop_margin_per_drop
     cells = fm.cells
     for k in fm.bucket_cells[bucket]:
         cx0, cy0, cx1, cy1, ch, cramp = cells[k]
@@ -429,8 +442,11 @@ def _foothold_violation(fm: FootholdMap, x: float, y: float, level_height_m: flo
             ch = fm.ramp_height(cramp, nx, ny)
         dh = ch - height
         if dh < -HEIGHT_TOLERANCE_M:
-            if d < need:
-                return ("level_edge", d, need, -dh)
+            required = per_drop * -dh
+            if required < need:
+                required = need
+            if d < required:
+                return ("level_edge", d, required, -dh)
         elif dh > HEIGHT_TOLERANCE_M:
             required = base + per * dh
             if required < need:
@@ -468,8 +484,9 @@ def foothold_admissible(env, foothold_in_world_xy, level_height_m: float,
                 "contact away from the level's edge or widen the level")
     elif rule == "level_edge":
         text = (f"foothold {where} is {d:.3f} m from the edge of its level (a drop of {detail:.3f} m); the rule "
-                f"level_edge needs >= {need:.3f} m (foot radius + level margin): place the contact further inside "
-                "the level or widen it")
+                f"level_edge needs >= {need:.3f} m (the larger of foot radius + level margin and "
+                f"{model.drop_margin_per_drop:g} x {detail:.3f}): place the contact further inside the level or "
+                "widen it")
     else:
         text = (f"foothold {where} is {d:.3f} m from the edge of terrain {detail:.3f} m higher; the rule "
                 f"edge_distance needs >= {need:.3f} m ({model.step_down_base_m:g} + {model.step_down_per_drop:g} x "

@@ -156,7 +156,7 @@ typedef struct {
     /* robot footholds (ltl_planner/environment/footholds.py step_ok); fh_enabled 0: the paper's check */
     int fh_enabled;
     double fh_half, fh_drop, fh_base, fh_per, fh_lat, fh_clear, fh_bucket, fh_tol, fh_slope;
-    double fh_leg_ahead, fh_leg_behind, fh_leg_clear, fh_step_to;
+    double fh_leg_ahead, fh_leg_behind, fh_leg_clear, fh_step_to, fh_drop_per;
     int fh_npieces;
     const double *fh_pieces;       /* 6 per piece, highest precedence first: x0 y0 x1 y1 height ramp(-1) */
     const double *fh_ramps;        /* 7 per ramp: start_x start_y ux uy start_height end_height length */
@@ -610,7 +610,9 @@ static int foothold_ok(const Search *s, double x, double y, double z, double lx,
         }
         double dh = ch - height;
         if (dh < -s->fh_tol) {
-            if (d < need) return 0;
+            double required = s->fh_drop_per * -dh;
+            if (required < need) required = need;
+            if (d < required) return 0;
         } else if (dh > s->fh_tol) {
             double required = s->fh_base + s->fh_per * dh;
             if (required < need) required = need;
@@ -1192,14 +1194,15 @@ static void read_terrain(Search *s, PyObject *problem, const Buf *pieces, const 
 /* The foothold part of the problem dict (see _foothold_arrays in compiled.py). */
 static void read_footholds(Search *s, PyObject *problem, const Buf *fb, int *err) {
     s->fh_enabled = (int)dict_double(problem, "foothold_enabled", err);
-    static const char *names[13] = {"foothold_half_width", "foothold_drop_edge", "foothold_base", "foothold_per_drop",
+    static const char *names[14] = {"foothold_half_width", "foothold_drop_edge", "foothold_base", "foothold_per_drop",
                                     "foothold_lateral_min", "foothold_clearance", "foothold_bucket",
                                     "foothold_tolerance", "foothold_max_slope", "foothold_leg_ahead",
-                                    "foothold_leg_behind", "foothold_leg_clearance", "foothold_step_to_rise"};
-    double *dst[13] = {&s->fh_half,       &s->fh_drop,      &s->fh_base,       &s->fh_per,       &s->fh_lat,
+                                    "foothold_leg_behind", "foothold_leg_clearance", "foothold_step_to_rise",
+                                    "foothold_drop_margin_per_drop"};
+    double *dst[14] = {&s->fh_half,       &s->fh_drop,      &s->fh_base,       &s->fh_per,       &s->fh_lat,
                        &s->fh_clear,      &s->fh_bucket,    &s->fh_tol,        &s->fh_slope,     &s->fh_leg_ahead,
-                       &s->fh_leg_behind, &s->fh_leg_clear, &s->fh_step_to};
-    for (int k = 0; k < 13; k++) *dst[k] = dict_double(problem, names[k], err);
+                       &s->fh_leg_behind, &s->fh_leg_clear, &s->fh_step_to,    &s->fh_drop_per};
+    for (int k = 0; k < 14; k++) *dst[k] = dict_double(problem, names[k], err);
     s->fh_nx = (int64_t)dict_double(problem, "foothold_nx", err);
     s->fh_ny = (int64_t)dict_double(problem, "foothold_ny", err);
     s->fh_npieces = (int)(NITEMS(fb[0]) / 6);

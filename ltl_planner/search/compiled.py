@@ -137,7 +137,7 @@ def _foothold_arrays(foothold_map) -> dict:
                                  "foothold_lateral_min", "foothold_clearance", "foothold_bucket",
                                  "foothold_tolerance", "foothold_max_slope", "foothold_nx", "foothold_ny",
                                  "foothold_leg_ahead", "foothold_leg_behind", "foothold_leg_clearance",
-                                 "foothold_step_to_rise"), 0.0)
+                                 "foothold_step_to_rise", "foothold_drop_margin_per_drop"), 0.0)
         return {"foothold_enabled": 0.0, **arrays, **numbers}
     model = fm.model
     starts = np.cumsum([0] + [len(cells) for cells in fm.bucket_cells]).astype(np.int64)
@@ -158,6 +158,7 @@ def _foothold_arrays(foothold_map) -> dict:
         "foothold_nx": float(fm.nx), "foothold_ny": float(fm.ny),
         "foothold_leg_ahead": float(model.leg_ahead_m), "foothold_leg_behind": float(model.leg_behind_m),
         "foothold_leg_clearance": float(model.leg_clearance_m), "foothold_step_to_rise": float(model.step_to_rise_m),
+        "foothold_drop_margin_per_drop": float(model.drop_margin_per_drop),
     }
 
 

@@ -111,6 +111,23 @@ def test_side_drop_needs_the_level_margin(stairs):
     assert foothold_admissible(stairs, (2.3, 1.59), 0.15, MODEL).ok
 
 
+def test_the_distance_to_a_drop_grows_with_its_depth_when_asked(stairs):
+    deep = FootholdModel(drop_margin_per_drop=0.4)
+    assert deep.drop_distance_m(0.15) == pytest.approx(0.08) and deep.drop_distance_m(0.45) == pytest.approx(0.18)
+    # On the upper level 0.10 m from its 0.45 m drop to the ground beside the stairs.
+    assert foothold_admissible(stairs, (3.3, 1.0), 0.45, MODEL).ok
+    check = foothold_admissible(stairs, (3.3, 1.0), 0.45, deep)
+    assert not check.ok and check.rule == "level_edge"
+    assert check.distance_m == pytest.approx(0.10) and check.required_m == pytest.approx(0.18)
+    assert "0.100 m from the edge of its level (a drop of 0.450 m)" in check.reason
+    assert "needs >= 0.180 m (the larger of foot radius + level margin and 0.4 x 0.450)" in check.reason
+    assert foothold_admissible(stairs, (3.39, 1.0), 0.45, deep).ok
+    # On tread 2, 0.10 m from its side (0.30 m above the ground): 0.12 m needed; a 0.15 m drop keeps 0.08 m.
+    check = foothold_admissible(stairs, (2.9, 1.6), 0.30, deep)
+    assert not check.ok and check.required_m == pytest.approx(0.12)
+    assert foothold_admissible(stairs, (2.3, 1.59), 0.15, deep).ok
+
+
 def test_a_foot_off_its_contact_level_is_named(stairs):
     check = foothold_admissible(stairs, (2.3, 1.45), 0.15, MODEL)
     assert check.rule == "off_level"

@@ -135,10 +135,12 @@ def test_a_step_whose_leg_sweeps_the_crate_is_inadmissible_in_both_engines(world
 
 
 @pytest.mark.skipif(not core_available(), reason="the compiled core is not built")
-@pytest.mark.parametrize("leg_clearance_m, step_to_rise_m", [(0.05, 0.1), (0.3, 0.1), (0.05, 1.0)])
+@pytest.mark.parametrize("leg_clearance_m, step_to_rise_m, drop_margin_per_drop",
+                         [(0.05, 0.1, 0.0), (0.3, 0.1, 0.0), (0.05, 1.0, 0.0), (0.05, 0.1, 0.6)])
 def test_engines_agree_on_step_to_and_leg_sweeps_near_the_crate_and_the_stair(world, leg_clearance_m,
-                                                                              step_to_rise_m):
-    model = FootholdModel(leg_clearance_m=leg_clearance_m, step_to_rise_m=step_to_rise_m)
+                                                                              step_to_rise_m, drop_margin_per_drop):
+    model = FootholdModel(leg_clearance_m=leg_clearance_m, step_to_rise_m=step_to_rise_m,
+                          drop_margin_per_drop=drop_margin_per_drop)
     fm = foothold_map(world, model)
     rng = np.random.default_rng(12)
     rows = []
@@ -158,8 +160,11 @@ def test_engines_agree_on_step_to_and_leg_sweeps_near_the_crate_and_the_stair(wo
     # The rows cover both answers, level changes and the leg rule itself.
     assert 0.1 < sum(python) / len(python) < 0.95
     assert any(abs(a.z - b.z) > 1e-6 and ok for (_, a, b), ok in zip(rows, python))
-    rules = {step_admissible(world, *row, model).rule for row in rows}
-    assert "leg_obstacle" in rules
+    checks = [step_admissible(world, *row, model) for row in rows]
+    assert "leg_obstacle" in {check.rule for check in checks}
+    if drop_margin_per_drop > 0.0:
+        # The deep-drop distance itself decides some rows (0.30 m drop: 0.18 m, not 0.08 m).
+        assert any(check.rule == "level_edge" and check.required_m > model.drop_edge_distance_m for check in checks)
 
 
 @pytest.mark.skipif(not core_available(), reason="the compiled core is not built")
