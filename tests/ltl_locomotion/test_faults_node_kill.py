@@ -53,7 +53,9 @@ def test_sigkill_of_a_node_during_a_recorded_run_is_named_and_the_bag_stays_read
     for name in survivors:
         # Stopped by the launcher's SIGINT, not by SIGTERM/SIGKILL escalation.
         assert any(f"{name} exited with exit code {c}" in line
-                   for line in launcher_lines.splitlines() for c in ("0", "130")), f"{name}:\n{launcher_lines}"
+                   for line in launcher_lines.splitlines() for c in ("0", "130")), (
+            f"{name}:\n{launcher_lines}\n{name}'s last lines:\n" + "\n".join(
+                [line for line in text.splitlines() if line.startswith(f"[{name}-")][-30:]))
     assert "sending SIGKILL" not in text, launcher_lines
 
     summary = read_summary(str(bag))
