@@ -8,9 +8,9 @@ is collision free, so the answer is known without probing. Every other bucket fa
 environment's own check, so the result is always identical to it.
 """
 
-import math
-
 import numpy as np
+
+from ltl_planner.search.bucket_grid import BucketGrid
 
 
 class FootGrid:
@@ -18,44 +18,29 @@ class FootGrid:
 
     def __init__(self, env, bucket_m: float = 0.25):
         self.env = env
-        self.bucket_m = bucket_m
-        lo, hi = env.bounds.min_xy, env.bounds.max_xy
-        self.origin = lo
-        self.nx = int(math.ceil((hi[0] - lo[0]) / bucket_m))
-        self.ny = int(math.ceil((hi[1] - lo[1]) / bucket_m))
-        m = env.robot.foot_edge_margin_m
-        # Pad by a little more than the probe margin so that rounding at bucket edges cannot matter.
-        pad = m + 1e-6
-        bx0 = lo[0] + np.arange(self.nx)[:, None] * bucket_m - pad + np.zeros((1, self.ny))
-        by0 = lo[1] + np.arange(self.ny)[None, :] * bucket_m - pad + np.zeros((self.nx, 1))
-        bx1, by1 = bx0 + bucket_m + 2 * pad, by0 + bucket_m + 2 * pad
+        # Grown by the probe margin: a bucket is uniform only if every probe of its feet is.
+        self.grid = grid = BucketGrid(env, bucket_m, pad_m=env.robot.foot_edge_margin_m)
+        self.nx, self.ny = grid.nx, grid.ny
         mixed = np.zeros((self.nx, self.ny), dtype=bool)
         terrain = env.terrain
         pieces = [level.box for level in terrain.levels]
         for stairs in terrain.stairs:
             pieces += [box for box, _ in stairs.treads()]
         for box in pieces:
-            meets = (bx1 >= box.min_xy[0]) & (bx0 <= box.max_xy[0]) & (by1 >= box.min_xy[1]) & (by0 <= box.max_xy[1])
-            inside = (bx0 > box.min_xy[0]) & (bx1 < box.max_xy[0]) & (by0 > box.min_xy[1]) & (by1 < box.max_xy[1])
-            mixed |= meets & ~inside
+            mixed |= grid.straddles(box)
         clearance = env.robot.clearance_m
         hazards = [ramp.footprint for ramp in terrain.ramps] + [o.box.inflated(clearance) for o in env.obstacles]
         for box in hazards:
-            mixed |= (bx1 >= box.min_xy[0]) & (bx0 <= box.max_xy[0]) & (by1 >= box.min_xy[1]) & (by0 <= box.max_xy[1])
-        inner = env.bounds.inflated(-clearance)
-        mixed |= ~((bx0 > inner.min_xy[0]) & (bx1 < inner.max_xy[0])
-                   & (by0 > inner.min_xy[1]) & (by1 < inner.max_xy[1]))
-        cx = lo[0] + (np.arange(self.nx) + 0.5) * bucket_m
-        cy = lo[1] + (np.arange(self.ny) + 0.5) * bucket_m
-        heights = env.height_at(*np.meshgrid(cx, cy, indexing="ij"))
+            mixed |= grid.meets(box)
+        mixed |= ~grid.strictly_inside(env.bounds.inflated(-clearance))
+        heights = env.height_at(*grid.centres())
         self.height = np.where(mixed, np.nan, heights).tolist()
 
     def foot_height(self, x: float, y: float):
         """Terrain height [m] under a valid foot at (x, y), or None when the foot may not stand there."""
-        i = int((x - self.origin[0]) / self.bucket_m)
-        j = int((y - self.origin[1]) / self.bucket_m)
-        if 0 <= i < self.nx and 0 <= j < self.ny:
-            height = self.height[i][j]
+        bucket = self.grid.index(x, y)
+        if bucket is not None:
+            height = self.height[bucket[0]][bucket[1]]
             if height == height:  # not NaN: uniform bucket
                 return height
         env = self.env
