@@ -6,7 +6,9 @@ Runs the real graph (``ltl_launch --record --until-done``, the product's path) f
 seconds of walking and measures, for the ticks of the walking window:
 
 * the critical path of one tick from the DDS source timestamps the recorder stores with every
-  message: sim publishing (first to last of the six per-tick messages), sim -> controller (last
+  message: sim publishing (first to last of the state messages sim_node publishes on every tick:
+  /sim/state alone today, six standard ones in bags of before 2026-12-17 10:00, which it reads
+  too), sim -> controller (last
   state message published to the controller's command published, less the controller's own tick
   time from /controller/diagnostics: DDS latency + wake-up + take), the controller's tick, and
   controller -> sim (command published to the next tick's first state message: DDS latency +
@@ -42,12 +44,16 @@ from sensor_msgs.msg import JointState
 from ltl_locomotion.bag.reader import iter_raw_messages
 from ltl_locomotion.ros_domain import lease_free_domain
 from ltl_locomotion.walk_bench import launcher_command
-from ltl_locomotion_msgs.msg import ControllerDiagnostics
+from ltl_locomotion_msgs.msg import ControllerDiagnostics, SimState
 from ltl_planner.tasks import load_tasks
 
-# The messages sim_node publishes for every tick, and the controller's answer.
-SIM_TICK_TOPICS = ("/clock", "/joint_states", "/sim/odom", "/sim/com", "/sim/contacts/left_foot",
-                   "/sim/contacts/right_foot")
+# The messages sim_node may publish for a tick (those of a bag it publishes on every tick are the
+# tick's state messages), with their types, and the controller's answer.
+SIM_STATE_TYPES = {"/sim/state": SimState, "/clock": Clock, "/joint_states": JointState, "/sim/odom": Odometry,
+                   "/sim/com": PointStamped, "/sim/contacts/left_foot": WrenchStamped,
+                   "/sim/contacts/right_foot": WrenchStamped}
+# A topic is published on every tick when it has a message for this share of the commanded ticks.
+EVERY_TICK_SHARE = 0.9
 COMMAND_TOPIC = "/controller/effort"
 CONTROLLER_DIAGNOSTICS_TOPIC = "/controller/diagnostics"
 CLOCK_TICKS_PER_S = os.sysconf("SC_CLK_TCK")
@@ -175,7 +181,7 @@ class TickPath:
 
     Attributes:
         wall_per_tick_ms: first state message of tick k to that of tick k + 1.
-        sim_publish_ms: first to last of the six state messages of a tick.
+        sim_publish_ms: first to last of the state messages of a tick (``state_topics``).
         sim_to_controller_ms: last state message to the command, less the controller's tick time.
         controller_tick_ms: the controller's tick (ControllerDiagnostics.tick_compute_time_s).
         qp_solve_ms: its QP solve (ControllerDiagnostics.qp_solve_time_s).
@@ -184,6 +190,7 @@ class TickPath:
         mean_parts_ms: the means of sim_publish, sim_to_controller, controller_tick and
             controller_to_sim, which add up to wall_per_tick_mean_ms (the path has no gap).
         ticks: ticks in the window.
+        state_topics: the topics sim_node published on every tick.
         start_wall_s / end_wall_s: wall time of the window's first and last tick [s since epoch].
     """
 
@@ -199,6 +206,7 @@ class TickPath:
     ticks: int
     start_wall_s: float
     end_wall_s: float
+    state_topics: tuple = ()
 
 
 def _stamp_tick(message, topic: str) -> int:
@@ -212,9 +220,7 @@ def tick_path(bag: str, skip_s: float = 1.0) -> TickPath:
     Raises:
         ValueError: the bag holds too few answered ticks (the robot never walked).
     """
-    types = {"/clock": Clock, "/joint_states": JointState, "/sim/odom": Odometry, "/sim/com": PointStamped,
-             "/sim/contacts/left_foot": WrenchStamped, "/sim/contacts/right_foot": WrenchStamped,
-             COMMAND_TOPIC: JointState, CONTROLLER_DIAGNOSTICS_TOPIC: ControllerDiagnostics}
+    types = {**SIM_STATE_TYPES, COMMAND_TOPIC: JointState, CONTROLLER_DIAGNOSTICS_TOPIC: ControllerDiagnostics}
     published: dict = {topic: {} for topic in types}
     received: dict = {topic: {} for topic in types}
     compute: dict = {}
@@ -225,19 +231,25 @@ def tick_path(bag: str, skip_s: float = 1.0) -> TickPath:
         received[raw.topic][tick] = raw.log_time_ns
         if raw.topic == CONTROLLER_DIAGNOSTICS_TOPIC:
             compute[tick] = (message.tick_compute_time_s * 1e3, message.qp_solve_time_s * 1e3)
+    commanded = len(published[COMMAND_TOPIC])
+    state_topics = tuple(topic for topic in SIM_STATE_TYPES
+                         if commanded and len(published[topic]) >= EVERY_TICK_SHARE * commanded)
+    if not state_topics:
+        raise ValueError(f"bag {bag}: no state topic has a message for every commanded tick; fix: record the graph "
+                         f"with its state topics ({', '.join(SIM_STATE_TYPES)})")
     answered = sorted(tick for tick in published[COMMAND_TOPIC]
-                      if tick + 1 in published["/joint_states"] and tick in compute
-                      and all(tick in published[topic] and tick + 1 in published[topic] for topic in SIM_TICK_TOPICS))
+                      if tick in compute
+                      and all(tick in published[topic] and tick + 1 in published[topic] for topic in state_topics))
     if len(answered) < 100:
         raise ValueError(f"bag {bag}: only {len(answered)} ticks with a command; fix: walk longer (--sim-seconds)")
     first = answered[0] + int(skip_s * 1e9 / TICK_NS)
     window = [tick for tick in answered if tick >= first] or answered
 
     def first_state(tick):
-        return min(published[topic][tick] for topic in SIM_TICK_TOPICS)
+        return min(published[topic][tick] for topic in state_topics)
 
     def last_state(tick):
-        return max(published[topic][tick] for topic in SIM_TICK_TOPICS)
+        return max(published[topic][tick] for topic in state_topics)
 
     wall = [(first_state(t + 1) - first_state(t)) / 1e6 for t in window]
     parts = {
@@ -256,11 +268,12 @@ def tick_path(bag: str, skip_s: float = 1.0) -> TickPath:
         controller_to_sim_ms=statistics.median(parts["controller_to_sim"]),
         dds_to_recorder_ms={topic: statistics.median((received[topic][t] - published[topic][t]) / 1e6
                                                      for t in window if t in received[topic])
-                            for topic in (*SIM_TICK_TOPICS, COMMAND_TOPIC)},
+                            for topic in (*state_topics, COMMAND_TOPIC)},
         mean_parts_ms={name: statistics.fmean(values) for name, values in parts.items()},
         ticks=len(window),
         start_wall_s=first_state(window[0]) / 1e9,
         end_wall_s=first_state(window[-1]) / 1e9,
+        state_topics=state_topics,
     )
 
 
@@ -313,7 +326,8 @@ def format_report(path: TickPath, costs: list[ProcessCost], busy: float, load: s
         f"window: {path.ticks} ticks; wall per tick {path.wall_per_tick_ms:.3f} ms median, "
         f"{path.wall_per_tick_mean_ms:.3f} mean -> real-time factor {1.0 / path.wall_per_tick_mean_ms:.2f}",
         "critical path of one tick (medians, ms):",
-        f"  sim publishes 6 state messages      {path.sim_publish_ms:8.3f}",
+        f"  sim publishes {len(path.state_topics)} state message(s)     {path.sim_publish_ms:8.3f}   "
+        f"({', '.join(path.state_topics)})",
         f"  sim -> controller (DDS, wake, take)  {path.sim_to_controller_ms:8.3f}",
         f"  controller tick                     {path.controller_tick_ms:8.3f}   (QP solve {path.qp_solve_ms:.3f})",
         f"  controller -> sim (DDS, take, step)  {path.controller_to_sim_ms:8.3f}",

@@ -26,6 +26,7 @@ from ltl_locomotion_msgs.msg import (
     FootstepPlan,
     PlannerStatus,
     SimDiagnostics,
+    SimState,
     StepBoundary,
     StepReport,
     TaskProgress,
@@ -88,6 +89,9 @@ VIZ_PLAN = Topic("/viz/plan", MarkerArray, LATCHED_QOS, "planner_node")
 # JSON {"name", "path"} of the loaded world, so a bag names it and `ltl_report` needs no --env.
 PLANNER_ENVIRONMENT = Topic("/planner/environment", String, LATCHED_QOS, "planner_node")
 
+# The one message per tick the controller waits for (the lockstep state); the standard topics
+# below carry the same values every sim_node state_topics_period_ticks, /clock every clock_period_ticks.
+SIM_STATE = Topic("/sim/state", SimState, LOCKSTEP_QOS, "sim_node")
 CLOCK = Topic("/clock", Clock, LOCKSTEP_QOS, "sim_node")
 JOINT_STATES = Topic("/joint_states", JointState, LOCKSTEP_QOS, "sim_node")
 SIM_ODOM = Topic("/sim/odom", Odometry, LOCKSTEP_QOS, "sim_node")
@@ -106,6 +110,6 @@ TASK_PROGRESS = Topic("/task/progress", TaskProgress, DEFAULT_QOS, "task_monitor
 # Every topic of the graph, in the order of docs/graph.md's table.
 TOPICS = (
     TASK, PLANNER_STATUS, PLAN_FOOTSTEPS, PLAN_COM_TRAJECTORY, PLAN_COM_PATH, VIZ_ENVIRONMENT, VIZ_PLAN,
-    PLANNER_ENVIRONMENT, CLOCK, JOINT_STATES, SIM_ODOM, SIM_COM, *SIM_CONTACTS.values(), SIM_DIAGNOSTICS,
+    PLANNER_ENVIRONMENT, SIM_STATE, CLOCK, JOINT_STATES, SIM_ODOM, SIM_COM, *SIM_CONTACTS.values(), SIM_DIAGNOSTICS,
     CONTROLLER_EFFORT, CONTROLLER_DIAGNOSTICS, CONTROLLER_STEP_BOUNDARY, CONTROLLER_STEP_REPORT, TASK_PROGRESS,
 )

@@ -318,9 +318,9 @@ class _Watcher:
 
 # With --record, the recorder must hear these before the task starts the run.
 RECORDED_BEFORE_START = (
-    graph.TASK, graph.CLOCK, graph.JOINT_STATES, graph.SIM_ODOM, graph.SIM_COM, graph.CONTROLLER_EFFORT,
-    graph.CONTROLLER_DIAGNOSTICS, graph.SIM_DIAGNOSTICS, graph.PLANNER_STATUS, graph.PLAN_FOOTSTEPS,
-    graph.PLAN_COM_TRAJECTORY, graph.TASK_PROGRESS, graph.PLANNER_ENVIRONMENT,
+    graph.TASK, graph.SIM_STATE, graph.CLOCK, graph.JOINT_STATES, graph.SIM_ODOM, graph.SIM_COM,
+    graph.CONTROLLER_EFFORT, graph.CONTROLLER_DIAGNOSTICS, graph.SIM_DIAGNOSTICS, graph.PLANNER_STATUS,
+    graph.PLAN_FOOTSTEPS, graph.PLAN_COM_TRAJECTORY, graph.TASK_PROGRESS, graph.PLANNER_ENVIRONMENT,
 )
 
 

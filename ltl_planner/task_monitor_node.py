@@ -1,11 +1,12 @@
 """``task_monitor``: runs the task automaton over the labels of the measured /sim/com trace.
 
 Subscribes /plan/footsteps (the task of the plan being walked; latched), /sim/com (ground-truth
-CoM, 1 kHz) and /controller/diagnostics (step boundaries: a change of step_index, or phase
-``done``). Publishes /task/progress (ltl_locomotion_msgs/TaskProgress) for every sample read and
-whenever the verdict changes. The pure core is ltl_planner.monitor.TaskMonitor.
+CoM, every sim_node state_topics_period_ticks: 100 Hz of simulated time by default) and
+/controller/diagnostics (step boundaries: a change of step_index, or phase ``done``). Publishes
+/task/progress (ltl_locomotion_msgs/TaskProgress) for every sample read and whenever the verdict
+changes. The pure core is ltl_planner.monitor.TaskMonitor.
 
-Reads with a WaitSet + take loop (ltl_locomotion.take_loop_node): 2 kHz of input through an
+Reads with a WaitSet + take loop (ltl_locomotion.take_loop_node): 1.1 kHz of input through an
 executor would cost a large share of a core that the lockstep needs.
 """
 
@@ -37,7 +38,7 @@ class TaskMonitorDefaults:
     same values."""
 
     environment: str = "env1"
-    sample_stride: int = 10
+    sample_stride: int = 1
 
 
 DEFAULTS = TaskMonitorDefaults()

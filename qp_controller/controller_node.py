@@ -1,8 +1,8 @@
 """``controller_node``: the QP walking controller of eq. (15) as a ROS node, in lockstep with sim_node.
 
-Per tick k it takes /joint_states, /sim/odom, /sim/com and the two foot contact wrenches
-(/sim/contacts/left_foot, /sim/contacts/right_foot) stamped k, decodes them into an Observation
-(sim_bridge.observation_messages, the codec sim_node encodes with), runs WalkingController.compute, and
+Per tick k it takes /sim/state (ltl_locomotion_msgs/SimState) stamped k, the one lockstep state
+message, decodes it into an Observation (sim_bridge.observation_messages, the codec sim_node
+encodes with), runs WalkingController.compute, and
 publishes /controller/effort (sensor_msgs/JointState with efforts [N m]; header.stamp = tick k,
 the tick it answers) and /controller/diagnostics (ltl_locomotion_msgs/ControllerDiagnostics).
 The plan comes from /plan/footsteps + /plan/com_trajectory (latched); the controller answers no
@@ -68,7 +68,7 @@ from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotF
 from qp_controller.robot_model import load_robot_model
 from qp_controller.step_report_node import NodeStepEvidence, step_report_message
 from qp_controller.walking_controller import ControllerConfig, WalkingController
-from sim_bridge.observation_messages import observation_from_messages, stamp_ns
+from sim_bridge.observation_messages import observation_from_state, stamp_ns
 
 WAIT_TIMEOUT_S = 0.1
 # A later plan is walked only if its initial contacts are this close to the feet [m].
@@ -133,18 +133,14 @@ class ControllerNode(Node):
         # One StepReport per touchdown: foothold, edge distances, swing clearance, DCM error.
         self._step_report_publisher = publisher(graph.CONTROLLER_STEP_REPORT)
         self._step_evidence = NodeStepEvidence(self._controller.robot, self._environment)
-        self._joint_subscription = subscription(graph.JOINT_STATES)
-        self._odom_subscription = subscription(graph.SIM_ODOM)
-        self._com_position_subscription = subscription(graph.SIM_COM)
-        self._contact_subscriptions = {foot: subscription(topic) for foot, topic in graph.SIM_CONTACTS.items()}
+        self._state_subscription = subscription(graph.SIM_STATE)
         self._footsteps_subscription = subscription(graph.PLAN_FOOTSTEPS)
         self._com_subscription = subscription(graph.PLAN_COM_TRAJECTORY)
         # The simulator judges falls on ground truth; the controller then sends its safe command.
         self._sim_diagnostics_subscription = subscription(graph.SIM_DIAGNOSTICS)
         self._take_loop = TakeLoop(self, [
-            self._joint_subscription, self._odom_subscription, self._com_position_subscription,
-            *self._contact_subscriptions.values(),
-            self._footsteps_subscription, self._com_subscription, self._sim_diagnostics_subscription,
+            self._state_subscription, self._footsteps_subscription, self._com_subscription,
+            self._sim_diagnostics_subscription,
         ])
         self._latest = {}
         self._footsteps_message = None
@@ -307,20 +303,11 @@ class ControllerNode(Node):
         self._switches_logged = len(switches)
 
     def _tick_ready(self):
-        """The tick's messages when all four carry the same, new stamp; else None."""
-        joint_state = self._latest.get(self._joint_subscription)
-        if joint_state is None:
+        """The latest SimState when it is of a tick not answered yet; else None."""
+        state = self._latest.get(self._state_subscription)
+        if state is None or stamp_ns(state.header) <= self._last_answered_ns:
             return None
-        tick_ns = stamp_ns(joint_state.header)
-        if tick_ns <= self._last_answered_ns:
-            return None
-        odometry = self._latest.get(self._odom_subscription)
-        com = self._latest.get(self._com_position_subscription)
-        contacts = {foot: self._latest.get(sub) for foot, sub in self._contact_subscriptions.items()}
-        parts = [odometry, com, *contacts.values()]
-        if any(part is None or stamp_ns(part.header) != tick_ns for part in parts):
-            return None
-        return joint_state, odometry, com, contacts
+        return state
 
     def _start_mismatch_m(self, plan) -> float:
         """Horizontal distance from the plan's initial contacts to where the feet last touched down [m]."""
@@ -333,8 +320,9 @@ class ControllerNode(Node):
         planned = sorted((np.asarray(f.position_in_world[:2]) for f in plan.footsteps[:2]), key=lambda p: (p[0], p[1]))
         return float(max(np.linalg.norm(a - b) for a, b in zip(landed, planned)))
 
-    def _answer(self, joint_state, odometry, com, contacts) -> None:
-        observation = observation_from_messages(joint_state, odometry, com, contacts)
+    def _answer(self, state) -> None:
+        observation = observation_from_state(state)
+        header = state.header
         if self._pending_messages is not None:
             self._take_plan(observation)
         if not self._has_plan:
@@ -343,28 +331,28 @@ class ControllerNode(Node):
         if len(self._controller.switches) > self._switches_logged:
             self._log_switches()
         if self._ticks_answered % BOUNDARY_PERIOD_TICKS == 0:
-            self._publish_step_boundary(observation, joint_state.header)
+            self._publish_step_boundary(observation, header)
         effort = self._effort_message
-        effort.header = joint_state.header
+        effort.header = header
         effort.name = list(torques)
         effort.effort = [float(torques[name]) for name in effort.name]
         self._effort_publisher.publish(effort)
         # After the effort: a touchdown's evidence (~1-2 ms) must not delay the simulator's tick.
         for report in self._step_evidence.after_tick(self._controller, observation, diagnostics):
             self._step_report_publisher.publish(step_report_message(report))
-        self._last_answered_ns = stamp_ns(joint_state.header)
+        self._last_answered_ns = stamp_ns(header)
         self._ticks_answered += 1
         if self._ticks_answered % self._diagnostics_stride == 0:
-            self._diagnostics_publisher.publish(_diagnostics_message(diagnostics, joint_state.header))
+            self._diagnostics_publisher.publish(_diagnostics_message(diagnostics, header))
 
     def run(self) -> None:
         """Answer ticks until stopped."""
         while not self.stop_requested.is_set() and rclpy.ok():
             self._take_loop.wait(WAIT_TIMEOUT_S)
             self._take()
-            ready = self._tick_ready()
-            if ready is not None:
-                self._answer(*ready)
+            state = self._tick_ready()
+            if state is not None:
+                self._answer(state)
 
 
 def _vector3(values):

@@ -6,15 +6,19 @@ Start: it waits (simulation time standing still at 0) for the first plan on /pla
 controller_node converts the plan with: set the same gait on both), and from then on only joint
 torques move it.
 
-Every tick k (stamp k * 1 ms of simulation time) it publishes /clock (rosgraph_msgs/Clock),
-/joint_states (sensor_msgs/JointState: positions, velocities, and the efforts applied on the tick
-that led here), /sim/odom (nav_msgs/Odometry, base ground truth: pose in ``world``, twist in
-``base`` as REP 105 asks), /sim/com (geometry_msgs/PointStamped, ground-truth CoM in ``world``)
-and /sim/contacts/{left,right}_foot (geometry_msgs/WrenchStamped, total contact force on the
-foot in ``world``, zero without contact), encoded by sim_bridge.observation_messages (the codec
-controller_node decodes them with); then it waits for /controller/effort stamped with tick k and
-steps. Topic names, types and QoS: ltl_locomotion.graph_contract. See ltl_locomotion.lockstep for
-the timeout rule; /sim/diagnostics reports ticks, misses, the real-time factor and falls every
+Every tick k (stamp k * 1 ms of simulation time) it publishes /sim/state
+(ltl_locomotion_msgs/SimState: joint positions, velocities and the efforts applied on the tick
+that led here, the base pose in ``world`` and twist in ``base``, the ground-truth CoM and the
+feet's contact forces in ``world``), the one message the controller waits for; every
+``state_topics_period_ticks`` ticks the same values in standard types, /joint_states
+(sensor_msgs/JointState), /sim/odom (nav_msgs/Odometry, REP 105), /sim/com
+(geometry_msgs/PointStamped) and /sim/contacts/{left,right}_foot (geometry_msgs/WrenchStamped,
+zero without contact); and /clock (rosgraph_msgs/Clock) every ``clock_period_ticks`` ticks, so
+nodes on use_sim_time do not wake 1000 times per simulated second. All are encoded by
+sim_bridge.observation_messages (the codec controller_node decodes with). Then it waits for
+/controller/effort stamped with tick k and steps. Topic names, types and QoS:
+ltl_locomotion.graph_contract. See ltl_locomotion.lockstep for the timeout rule;
+/sim/diagnostics reports ticks, misses, the real-time factor and falls every
 ``diagnostics_period_ticks`` and at once on a fall.
 
 The loop is a WaitSet + take loop (ltl_locomotion.take_loop_node), not an executor: this node has
@@ -28,6 +32,7 @@ import time
 from dataclasses import dataclass
 
 from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Header
 
 from ltl_locomotion import graph_contract as graph
@@ -65,6 +70,8 @@ class SimNodeDefaults:
     startup_timeout_s: float = 120.0
     max_consecutive_missed_commands: int = 10
     diagnostics_period_ticks: int = 100
+    state_topics_period_ticks: int = 10
+    clock_period_ticks: int = 10
     gait: str = ROBOT_PACED
     max_ticks: int = 0
 
@@ -96,6 +103,10 @@ class SimNode(Node):
                         rule=lambda value: value >= 1, rule_text=">= 1")
         declare_default(self, DEFAULTS, "max_ticks", "a number of ticks, 0 for no limit",
                         rule=lambda value: value >= 0, rule_text=">= 0")
+        declare_default(self, DEFAULTS, "state_topics_period_ticks", "a number of ticks >= 1 such as 10",
+                        rule=lambda value: value >= 1, rule_text=">= 1")
+        declare_default(self, DEFAULTS, "clock_period_ticks", "a number of ticks >= 1 such as 10",
+                        rule=lambda value: value >= 1, rule_text=">= 1")
         parameter = lambda name: self.get_parameter(name).value  # noqa: E731
         self._startup_timeout_s = float(parameter("startup_timeout_s"))
         self._diagnostics_period = max(1, int(parameter("diagnostics_period_ticks")))
@@ -103,6 +114,8 @@ class SimNode(Node):
         # a person watching (--gui) sees the true speed; unpaced, the lockstep runs flat out.
         self._real_time = bool(parameter("real_time"))
         self._max_ticks = int(parameter("max_ticks"))
+        self._state_topics_period = int(parameter("state_topics_period_ticks"))
+        self._clock_period = int(parameter("clock_period_ticks"))
         self._backend = backend_factory(str(parameter("environment")), bool(parameter("gui")))
         self._time_step_s = float(self._backend.time_step_s)
         # Closest leg–terrain distance for /sim/diagnostics (adaptive stride, sim_bridge/leg_clearance.py).
@@ -118,6 +131,7 @@ class SimNode(Node):
         publisher = lambda topic: self.create_publisher(topic.message_type, topic.name, topic.qos)  # noqa: E731
         noop = lambda _message: None  # noqa: E731 (read by the take loop only)
         subscription = lambda topic: self.create_subscription(topic.message_type, topic.name, noop, topic.qos)  # noqa: E731
+        self._state_publisher = publisher(graph.SIM_STATE)
         self._clock_publisher = publisher(graph.CLOCK)
         self._joint_publisher = publisher(graph.JOINT_STATES)
         self._odom_publisher = publisher(graph.SIM_ODOM)
@@ -141,13 +155,19 @@ class SimNode(Node):
         self.stop_requested.set()
 
     def _publish_state(self, observation) -> None:
-        messages = self._encoder.encode(observation, self._lockstep.stamp_ns(), self._torques_nm)
-        self._clock_publisher.publish(messages.clock)
-        self._joint_publisher.publish(messages.joint_state)
-        self._odom_publisher.publish(messages.odometry)
-        for foot, message in messages.contacts.items():
-            self._contact_publishers[foot].publish(message)
-        self._com_publisher.publish(messages.com)
+        # The lockstep state first: the controller waits for it; the rest is for other readers.
+        state = self._encoder.encode_state(observation, self._lockstep.stamp_ns(), self._torques_nm)
+        self._state_publisher.publish(state)
+        tick = self._lockstep.tick
+        if tick % self._state_topics_period == 0:
+            messages = self._encoder.standard_messages(state)
+            self._joint_publisher.publish(messages.joint_state)
+            self._odom_publisher.publish(messages.odometry)
+            for foot, message in messages.contacts.items():
+                self._contact_publishers[foot].publish(message)
+            self._com_publisher.publish(messages.com)
+        if tick % self._clock_period == 0:
+            self._clock_publisher.publish(Clock(clock=state.header.stamp))
 
     def _wait_for_command(self, timeout_s: float) -> bool:
         """Take commands until the one for the current tick arrives or ``timeout_s`` passes."""

@@ -16,6 +16,12 @@ sim_node:
     max_consecutive_missed_commands: 10
     # Ticks between /sim/diagnostics reports [-].
     diagnostics_period_ticks: 100
+    # Ticks between two publications of /joint_states, /sim/odom, /sim/com and /sim/contacts/* (10:
+    # 100 Hz of simulated time, what a user records); /sim/state carries the same every tick [-].
+    state_topics_period_ticks: 10
+    # Ticks between two /clock messages (10: simulation time in 10 ms steps for nodes on
+    # use_sim_time, which then wake 100 times per simulated second instead of 1000) [-].
+    clock_period_ticks: 10
     # Conversion of a plan received while standing (qp_controller/gait/conversion.py, docs/graph.md):
     # as_planned (the planner's steps, times and CoM) or robot_paced (its contact path in 0.4 s robot
     # steps, as ltl_walk env1). Must equal controller_node's gait (ltl_launch --gait sets both). A

@@ -2,5 +2,6 @@
 task_monitor:
   ros__parameters:
     environment: env1
-    # Read every n-th /sim/com sample (1 kHz) into the automaton [-].
-    sample_stride: 10
+    # Read every n-th /sim/com sample into the automaton (sim_node publishes /sim/com every
+    # state_topics_period_ticks, 10 ms of simulated time by default: 1 reads a sample every 10 ms) [-].
+    sample_stride: 1

@@ -66,4 +66,5 @@ def test_a_real_graph_run_is_broken_down_per_tick_and_per_process(tmp_path):
     roles = {entry["role"]: entry for entry in report["processes"]}
     assert {"sim_node", "controller_node", "recorder"} <= set(roles)
     assert roles["sim_node"]["user_ms"] > 0.0 and roles["controller_node"]["user_ms"] > 0.0
+    assert path["state_topics"] == ["/sim/state"]
     assert "critical path of one tick" in result.stdout

@@ -24,6 +24,7 @@ DOCUMENTED = {
     "/viz/environment": ("MarkerArray", "planner_node", LATCHED, 1),
     "/viz/plan": ("MarkerArray", "planner_node", LATCHED, 1),
     "/planner/environment": ("String", "planner_node", LATCHED, 1),
+    "/sim/state": ("SimState", "sim_node", VOLATILE, 10),
     "/clock": ("Clock", "sim_node", VOLATILE, 10),
     "/joint_states": ("JointState", "sim_node", VOLATILE, 10),
     "/sim/odom": ("Odometry", "sim_node", VOLATILE, 10),

@@ -20,6 +20,7 @@ TASK = "F red & F G yellow & G !obs"
 SIM_TIMEOUT_S = 1.5
 GRAPH_TOPICS = {
     "/task": "std_msgs/msg/String",
+    "/sim/state": "ltl_locomotion_msgs/msg/SimState",
     "/clock": "rosgraph_msgs/msg/Clock",
     "/joint_states": "sensor_msgs/msg/JointState",
     "/sim/odom": "nav_msgs/msg/Odometry",
@@ -38,6 +39,10 @@ GRAPH_TOPICS = {
     "/task/progress": "ltl_locomotion_msgs/msg/TaskProgress",
     "/planner/environment": "std_msgs/msg/String",
 }
+
+# What sim_node publishes every state_topics_period_ticks (/clock: clock_period_ticks), both 10 by default.
+STANDARD_STATE_TOPICS = ("/clock", "/joint_states", "/sim/odom", "/sim/com", "/sim/contacts/left_foot",
+                         "/sim/contacts/right_foot")
 
 
 @pytest.fixture(scope="module")
@@ -93,16 +98,24 @@ def test_the_bag_decodes_and_has_every_topic_with_its_schema(recorded_run):
 
 def test_every_command_answers_a_published_tick_in_lockstep(recorded_run):
     _code, _text, bag = recorded_run
-    joint_stamps, effort_stamps, diagnostics = [], [], []
+    state_stamps, effort_stamps, diagnostics = [], [], []
+    standard_stamps = {topic: set() for topic in STANDARD_STATE_TOPICS}
     for item in _messages(bag):
         topic, message = item.channel.topic, item.ros_msg
-        if topic == "/joint_states":
-            joint_stamps.append(message.header.stamp.sec * 10**9 + message.header.stamp.nanosec)
+        if topic == "/sim/state":
+            state_stamps.append(message.header.stamp.sec * 10**9 + message.header.stamp.nanosec)
         elif topic == "/controller/effort":
             effort_stamps.append(message.header.stamp.sec * 10**9 + message.header.stamp.nanosec)
         elif topic == "/sim/diagnostics":
             diagnostics.append(message)
-    ticks = sorted(set(joint_stamps))
+        elif topic in standard_stamps:
+            stamp = message.clock if topic == "/clock" else message.header.stamp
+            standard_stamps[topic].add(stamp.sec * 10**9 + stamp.nanosec)
+    ticks = sorted(set(state_stamps))
+    # The standard topics and /clock carry every 10th tick (sim_node's default periods), and only those.
+    every_tenth = {stamp for stamp in ticks if stamp % 10_000_000 == 0}
+    for topic, stamps in standard_stamps.items():
+        assert stamps == every_tenth, (topic, sorted(stamps ^ every_tenth)[:10])
     # Ticks are consecutive 1 ms steps of simulation time (tick 0 may be republished while waiting).
     assert all(b - a == 1_000_000 for a, b in zip(ticks, ticks[1:]))
     assert ticks[-1] >= int(1.0e9)
@@ -126,7 +139,8 @@ def test_ltl_report_summarises_the_bag_without_a_graph(recorded_run, tmp_path):
     assert summary["steps_planned"] >= 3
     assert summary["task_verdict_on_recorded_com"] in ("pending", "satisfied", "violated")
     assert summary["task_satisfied_on_recorded_com"] is (summary["task_verdict_on_recorded_com"] == "satisfied")
-    assert summary["com_samples"] > 1000
+    # /sim/com at 100 Hz (sim_node's state_topics_period_ticks) over > 1 s of simulation.
+    assert summary["com_samples"] > 100
     assert 0.0 < summary["real_time_factor"] < 10.0
     assert summary["qp_solve_time"]["p50_ms"] > 0.0
     assert summary["qp_solve_time"]["p50_ms"] <= summary["qp_solve_time"]["p99_ms"]

@@ -58,7 +58,7 @@ def test_with_record_the_task_waits_for_the_recorder_on_the_started_nodes_topics
     )
     everything = watched_readers(parse_arguments(["--env", "test_small", "--record", "run.mcap"]))
     assert {topic for topic, node in everything if node == "recorder"} == {
-        "/task", "/clock", "/joint_states", "/sim/odom", "/sim/com", "/controller/effort", "/controller/diagnostics",
-        "/sim/diagnostics", "/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/task/progress",
-        "/planner/environment"}
+        "/task", "/sim/state", "/clock", "/joint_states", "/sim/odom", "/sim/com", "/controller/effort",
+        "/controller/diagnostics", "/sim/diagnostics", "/planner/status", "/plan/footsteps", "/plan/com_trajectory",
+        "/task/progress", "/planner/environment"}
     assert watched_readers(parse_arguments(["--env", "test_small"])) == (("/task", "planner_node"),)

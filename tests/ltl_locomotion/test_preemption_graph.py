@@ -24,7 +24,7 @@ from ltl_locomotion_msgs.msg import StepBoundary
 from qp_controller.gait.conversion import ConversionSettings, initial_stance_position
 from qp_controller.model_terms import compute_model_terms, state_from_observation
 from qp_controller.robot_model import load_robot_model
-from sim_bridge.observation_messages import observation_from_messages
+from sim_bridge.observation_messages import observation_from_state
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from graph_test_processes import TEST_WORLD, TaskClient, launcher, private_domain_id  # noqa: E402
@@ -120,8 +120,7 @@ def preempted_run(tmp_path_factory):
 
 def _read(bag: Path) -> dict:
     topics = ["/planner/status", "/plan/footsteps", "/plan/com_trajectory", "/controller/step_boundary",
-              "/controller/diagnostics", "/sim/diagnostics", "/joint_states", "/sim/odom", "/sim/com",
-              "/sim/contacts/left_foot", "/sim/contacts/right_foot"]
+              "/controller/diagnostics", "/sim/diagnostics", "/sim/state"]
     by_topic = {topic: [] for topic in topics}
     for topic, _type, _log_time, message in iter_messages(str(bag), topics=topics):
         by_topic[topic].append(message)
@@ -141,8 +140,7 @@ def _feet_at(messages: dict, stamp_s: float) -> dict:
                                  f"10 ms: {near}")
         return found[0]
 
-    contacts = {foot: at(f"/sim/contacts/{foot}") for foot in ("left_foot", "right_foot")}
-    observation = observation_from_messages(at("/joint_states"), at("/sim/odom"), at("/sim/com"), contacts)
+    observation = observation_from_state(at("/sim/state"))
     robot = load_robot_model()
     terms = compute_model_terms(robot, robot.model.createData(), state_from_observation(robot, observation))
     return {foot: np.asarray(p, dtype=float) for foot, p in terms.foot_positions_in_world.items()}
@@ -197,8 +195,8 @@ def test_task_2_mid_walk_is_walked_from_the_next_step_boundary_without_a_fall(pr
     touchdown_s = _stamp_s(touchdown.header)
     assert touchdown_s == pytest.approx(float(switch_line.group("time")), abs=1.5e-3)
     # The simulator saw the new stance foot land: in contact at the touchdown, in the air 50 ms before.
-    wrenches = {m.header.stamp.sec * 1000 + m.header.stamp.nanosec // 1_000_000: m.wrench.force.z
-                for m in messages[f"/sim/contacts/{foot}"]}
+    wrenches = {m.header.stamp.sec * 1000 + m.header.stamp.nanosec // 1_000_000: getattr(m, f"{foot}_force_in_world").z
+                for m in messages["/sim/state"]}
     touchdown_ms = round(touchdown_s * 1000)
     assert wrenches[touchdown_ms] > 1e-6 and wrenches[touchdown_ms - 50] <= 1e-6, (wrenches[touchdown_ms],
                                                                                    wrenches[touchdown_ms - 50])

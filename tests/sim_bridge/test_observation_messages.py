@@ -13,12 +13,15 @@ import math
 import numpy as np
 import pytest
 
+from ltl_locomotion.graph_contract import CONTACT_FEET
 from sim_bridge.backend import InitialState
 from sim_bridge.observation import BaseState, FootContact, Observation
 from sim_bridge.observation_messages import (
     CONTACT_FORCE_THRESHOLD_N,
     ObservationEncoder,
+    foot_force_field,
     observation_from_messages,
+    observation_from_state,
     quaternion_xyzw,
     rotation_from_quaternion,
 )
@@ -175,3 +178,50 @@ def test_decoded_messages_encode_to_the_same_messages(pybullet_observations):
 def test_quaternion_of_a_rotation_is_its_inverse():
     for rotation in HAND_MADE_ROTATIONS.values():
         np.testing.assert_allclose(rotation_from_quaternion(*quaternion_xyzw(rotation)), rotation, rtol=0, atol=ATOL)
+
+
+def _assert_same_observation(got: Observation, expected: Observation) -> None:
+    assert (got.tick, got.time_s) == (expected.tick, expected.time_s)
+    assert got.joint_positions_rad == expected.joint_positions_rad
+    assert got.joint_velocities_rad_s == expected.joint_velocities_rad_s
+    np.testing.assert_array_equal(got.base.world_T_base, expected.base.world_T_base)
+    np.testing.assert_array_equal(got.base.linear_velocity_base_in_world, expected.base.linear_velocity_base_in_world)
+    np.testing.assert_array_equal(got.base.angular_velocity_base_in_world,
+                                  expected.base.angular_velocity_base_in_world)
+    np.testing.assert_array_equal(got.com_position_in_world, expected.com_position_in_world)
+    assert set(got.foot_contacts) == set(expected.foot_contacts)
+    for foot, contact in expected.foot_contacts.items():
+        assert got.foot_contacts[foot].in_contact == contact.in_contact
+        np.testing.assert_array_equal(got.foot_contacts[foot].force_in_world, contact.force_in_world)
+
+
+def test_the_sim_state_round_trips(pybullet_observations):
+    for observation in [*pybullet_observations, *(_hand_made(r) for r in HAND_MADE_ROTATIONS.values())]:
+        state = ObservationEncoder().encode_state(observation, observation.tick * 1_000_000, {})
+        _assert_round_trip(observation, observation_from_state(state))
+
+
+def test_the_sim_state_and_the_standard_messages_decode_to_the_same_observation(pybullet_observations):
+    # The controller reads /sim/state; before, it read the five standard messages: bit for bit the same input.
+    encoder = ObservationEncoder()
+    for observation in [*pybullet_observations, *(_hand_made(r) for r in HAND_MADE_ROTATIONS.values())]:
+        state = encoder.encode_state(observation, observation.tick * 1_000_000, {"left_knee": 4.5})
+        from_state = observation_from_state(state)
+        messages = encoder.standard_messages(state)
+        _assert_same_observation(observation_from_messages(messages.joint_state, messages.odometry, messages.com,
+                                                           messages.contacts), from_state)
+        assert list(messages.joint_state.effort) == list(state.joint_efforts_nm)
+        assert messages.joint_state.header.stamp == state.header.stamp == messages.clock.clock
+
+
+def test_the_sim_state_has_a_force_field_per_contact_foot_and_the_frames():
+    state = ObservationEncoder().encode_state(_hand_made(np.eye(3), tick=61_002), 61_002_000_000, {"left_knee": 4.5})
+    assert (state.header.stamp.sec, state.header.stamp.nanosec) == (61, 2_000_000)
+    assert state.header.frame_id == "world"
+    assert list(state.joint_names) == ["left_knee", "right_knee"]
+    assert list(state.joint_efforts_nm) == [4.5, 0.0]
+    for foot in CONTACT_FEET:
+        assert hasattr(state, foot_force_field(foot)), foot
+    # The right foot is not in contact: zero force, whatever the observation held.
+    assert (state.right_foot_force_in_world.x, state.right_foot_force_in_world.z) == (0.0, 0.0)
+    assert state.left_foot_force_in_world.z == 150.0
