@@ -218,9 +218,13 @@ class RawGraphSubscriber:
             self._last_sequence[topic] = sequence
 
     def spin_until(self, should_stop: Callable[[], bool], wait_timeout_s: float = 0.05,
-                   every_loop: Optional[Callable[[], object]] = None) -> None:
+                   every_loop: Optional[Callable[[], object]] = None, take_period_s: float = 0.0) -> None:
         """Take messages and rediscover topics every discovery period until should_stop();
-        ``every_loop`` (quick) runs once per wait, at most ``wait_timeout_s`` apart."""
+        ``every_loop`` (quick) runs once per wait, at most ``wait_timeout_s`` apart.
+
+        ``take_period_s`` > 0: after a take, sleep that long [s] before waiting again, so that one
+        wake-up takes what arrived meanwhile (the KEEP_ALL histories keep it) instead of one per
+        message; the receive timestamps are DDS's, unchanged by the wait."""
         next_discovery = 0.0
         while not should_stop():
             if every_loop is not None:
@@ -229,7 +233,9 @@ class RawGraphSubscriber:
             if now >= next_discovery:
                 self.discover()
                 next_discovery = now + self._discovery_period_s
-            self.take_ready(min(wait_timeout_s, max(next_discovery - time.monotonic(), 0.0)))
+            taken = self.take_ready(min(wait_timeout_s, max(next_discovery - time.monotonic(), 0.0)))
+            if taken and take_period_s > 0.0:
+                time.sleep(take_period_s)
 
     def drain(self) -> int:
         """Take whatever is already queued (used once more at shutdown)."""

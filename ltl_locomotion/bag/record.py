@@ -23,6 +23,9 @@ from ltl_locomotion.bag.exceptions import BagError, PlaybackArgumentError
 from ltl_locomotion.bag.graph_subscriber_node import TopicSelection
 from ltl_locomotion.bag.recorder_node import BagWriterThread, RecorderConfig, RecorderNode
 
+# The recorder wakes at most 100 times a second of wall time: at 1 kHz it woke ~15 times per tick.
+TAKE_PERIOD_S = 0.01
+
 
 def build_parser() -> argparse.ArgumentParser:
     """The command line of ltl_record (ROS arguments are stripped before parsing)."""
@@ -33,7 +36,17 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--compression", default="zstd", choices=sorted(COMPRESSIONS), help="chunk compression")
     parser.add_argument("--chunk-size", type=int, default=1024 * 1024, help="uncompressed chunk size [B]")
     parser.add_argument("--flush-period", type=float, default=0.5, help="chunk flush period [s]")
+    parser.add_argument("--take-period", type=_seconds_at_least_zero, default=TAKE_PERIOD_S,
+                        help="after taking messages, wait this long before the next take [s]: one wake-up per "
+                             f"period instead of one per message (default {TAKE_PERIOD_S}; 0: take each at once)")
     return parser
+
+
+def _seconds_at_least_zero(text: str) -> float:
+    value = float(text)
+    if not value >= 0.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not >= 0 s; fix: give a period in seconds such as 0.01")
+    return value
 
 
 def _validated_regex(value: Optional[str]) -> Optional[str]:
@@ -76,7 +89,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     writer_thread.start()
     node.get_logger().info(f"recording to '{args.output}'")
     try:
-        node.subscriber.spin_until(lambda: bool(stop_requested))
+        node.subscriber.spin_until(lambda: bool(stop_requested), take_period_s=args.take_period)
         node.subscriber.drain()
     finally:
         writer_thread.stop_and_finish()
