@@ -29,5 +29,7 @@ planner_node:
     # set in a 'footholds:' section here overrides it (checked at start: file, key, expected range,
     # fix), e.g.
     #   footholds: {level_margin_m: 0.08, obstacle_clearance_m: 0.15}
-    # Keys: step_width_m, foot_radius_m, level_margin_m, step_down_base_m, step_down_per_drop,
-    # lateral_separation_min_m, obstacle_clearance_m.
+    # Keys: step_width_m, foot_radius_m, level_margin_m, drop_margin_per_drop, step_down_base_m,
+    # step_down_per_drop, lateral_separation_min_m, obstacle_clearance_m, leg_ahead_m, leg_behind_m,
+    # leg_clearance_m, step_to_rise_m (0.1: the 0.15 m stairs are walked step-to). controller_node and
+    # sim_node convert plans with FootholdModel's defaults, not with this section.

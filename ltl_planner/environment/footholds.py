@@ -110,7 +110,9 @@ class FootholdModel:
         leg_behind_m: top view, how far behind its foot a leg reaches: thigh and hip [m].
         leg_clearance_m: the legs' top-view sweep to any obstacle box (rule leg_obstacle) [m].
         step_to_rise_m: a level change at least this high is walked step-to (step_contacts) [m];
-            1.0 (above max_step_rise_m): none, every level change is one robot step.
+            0.1 walks the shipped 0.15 m stairs step-to (docs/robot_and_control.md, "Legs' sweep
+            and step-to stairs"); 1.0 (above max_step_rise_m): none, every level change is one
+            robot step.
     """
 
     step_width_m: float = 0.2
@@ -124,7 +126,7 @@ class FootholdModel:
     leg_ahead_m: float = 0.40
     leg_behind_m: float = 0.15
     leg_clearance_m: float = 0.05
-    step_to_rise_m: float = 1.0
+    step_to_rise_m: float = 0.1
 
     @property
     def half_width_m(self) -> float:

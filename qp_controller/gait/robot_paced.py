@@ -12,7 +12,8 @@ step becomes 0.4 s robot steps along the segment p_{k-1} -> p_k, and the CoM ref
 of those footsteps (qp_controller.lip_plan).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -40,8 +41,16 @@ PACED_COM_HEIGHT_M = 0.70
 # env1's 0.15 m stairs (stairs4 has 0.08 m): the CoM rises 60 % of the next level change during
 # the stance and the swing apex is 5 cm (not 8) above the higher end, else the swing foot comes
 # within 0.45 m of the base (a fall by sim_bridge.fall_detection). Measured with ltl_walk env1:
-# 44 -> 81 of 108 steps. The controller configuration that walks robot-paced plans.
-ROBOT_PACED_CONTROLLER_CONFIG = ControllerConfig(com_level_anticipation=0.6, swing_clearance_m=0.05)
+# 44 -> 81 of 108 steps. A 0.05 s double support between steps: friction at two points is what
+# turns a point-footed base (single support conserves its yaw momentum; docs/robot_and_control.md).
+# The controller configuration that walks robot-paced plans.
+ROBOT_PACED_CONTROLLER_CONFIG = ControllerConfig(com_level_anticipation=0.6, swing_clearance_m=0.05,
+                                                 step_double_support_s=0.05)
+# A foothold moved by the controller's feedback keeps this free level around the foot's sphere
+# before a drop edge [m]; the planner keeps FootholdModel.level_margin_m (0.07), and the difference
+# is the step-to-step law's room to move a foot outwards beside a drop (env1 phi1 fell sideways at
+# step 44 with the feet held at 0.07, walked whole with 0.02: docs/robot_and_control.md).
+GUARD_LEVEL_MARGIN_M = 0.02
 # Fractions of a stair step tried, in order, for its one intermediate contact [-].
 _STAIR_SPLITS = (0.5, 0.4, 0.6, 0.35, 0.65, 0.3, 0.7)
 
@@ -54,9 +63,21 @@ class RobotFootholds:
     environment: object
     model: FootholdModel = FootholdModel()
 
+    @cached_property
+    def guard_model(self) -> FootholdModel:
+        """The model the controller's guards keep feedback-moved footholds admissible with:
+        ``model`` with GUARD_LEVEL_MARGIN_M (if smaller) and without the deep-drop reserve, so the
+        step-to-step law may use the room the planner left beside a drop."""
+        return replace(self.model, drop_margin_per_drop=0.0,
+                       level_margin_m=min(self.model.level_margin_m, GUARD_LEVEL_MARGIN_M))
+
     def admissible(self, x_m: float, y_m: float, level_m: float) -> bool:
         """Whether a foot may stand at (x, y) on the level ``level_m`` [m] (footholds.foothold_admissible)."""
         return foothold_admissible(self.environment, (x_m, y_m), level_m, self.model).ok
+
+    def guard_admissible(self, x_m: float, y_m: float, level_m: float) -> bool:
+        """``admissible`` under ``guard_model``: where the controller may move a foot [m]."""
+        return foothold_admissible(self.environment, (x_m, y_m), level_m, self.guard_model).ok
 
 
 # A step of the step-to stair gait (footholds.step_contacts with FootholdModel.step_to_rise_m: one
@@ -128,7 +149,8 @@ def model_paced_plan(
         footsteps.append(Footstep(foot, foot_xyz(contact, foot, stance_xy), contact.heading, time_s))
     height = footholds.environment.terrain.height_scalar
     return WalkingPlan(tuple(footsteps), _com_rising_with_steps(_com_samples(footsteps, com_height_m), footsteps),
-                       com_height_m=com_height_m, terrain_height_m=height, foothold_admissible=footholds.admissible)
+                       com_height_m=com_height_m, terrain_height_m=height,
+                       foothold_admissible=footholds.guard_admissible)
 
 
 def robot_paced_plan(

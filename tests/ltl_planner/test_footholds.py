@@ -57,6 +57,8 @@ STAIRS = """
 MODEL = FootholdModel()
 # Level changes of 0.1 m or more walked step-to (footholds.step_contacts).
 STEP_TO = FootholdModel(step_to_rise_m=0.1)
+# Every level change one robot step (step-over-step), the default before step-to stairs.
+OVER = FootholdModel(step_to_rise_m=1.0)
 
 
 @pytest.fixture(scope="module")
@@ -158,12 +160,13 @@ def test_crossed_step_is_rejected_with_its_lateral_offset():
 def test_turning_stair_step_fails_for_one_foot_and_a_straight_one_passes(stairs):
     a = Contact(1.6, 2.0, 0.0, 0.0)
     straight = Contact(2.2, 2.0, 0.15, 0.0)
-    assert step_contacts(a, straight) == (straight,)  # a level change is one robot step
-    assert step_contacts(a, straight, None, STEP_TO) == (straight, straight)  # ... or walked step-to
-    assert step_admissible(stairs, None, a, straight, MODEL).ok
-    turning = Contact(2.2, 2.0, 0.15, 0.3)
-    check = step_admissible(stairs, None, a, turning, MODEL)
-    assert not check.ok and check.rule == "crossed"
+    assert step_contacts(a, straight, None, OVER) == (straight,)  # a level change is one robot step
+    assert step_contacts(a, straight) == (straight, straight)  # ... or walked step-to (the default)
+    for model in (OVER, MODEL):
+        assert step_admissible(stairs, None, a, straight, model).ok
+        turning = Contact(2.2, 2.0, 0.15, 0.3)
+        check = step_admissible(stairs, None, a, turning, model)
+        assert not check.ok and check.rule == "crossed"
 
 
 def test_one_level_step_is_split_at_its_midpoint_and_turns_safely(stairs):

@@ -48,6 +48,8 @@ WORLD = """
 """
 MODEL = FootholdModel()
 STEP_TO = FootholdModel(step_to_rise_m=0.1)
+# Every level change one robot step (step-over-step), the default before step-to stairs.
+OVER = FootholdModel(step_to_rise_m=1.0)
 
 
 @pytest.fixture(scope="module")
@@ -65,9 +67,11 @@ def _feet_swing_length(line, i, side):
 
 def test_a_level_change_is_walked_step_to_so_no_swing_skips_a_tread():
     ground, tread = Contact(2.7, 3.0, 0.0, 0.0), Contact(3.3, 3.0, 0.15, 0.0)
-    # By default a level change is one robot step (step-over-step).
-    assert step_contacts(ground, tread) == (tread,)
-    assert previous_contact(ground, tread) == ground
+    # With step_to_rise_m 1.0 a level change is one robot step (step-over-step); by default (0.1)
+    # the 0.15 m stairs are walked step-to.
+    assert step_contacts(ground, tread, None, OVER) == (tread,)
+    assert previous_contact(ground, tread, OVER) == ground
+    assert step_contacts(ground, tread) == step_contacts(ground, tread, None, STEP_TO)
     # Feet together at the start: the stair step is its end twice (one foot up, the other joins).
     assert step_contacts(ground, tread, None, STEP_TO) == (tread, tread)
     # Feet apart (the robot contact before is the midpoint of a flat step): the trailing foot first
@@ -83,7 +87,7 @@ def test_a_level_change_is_walked_step_to_so_no_swing_skips_a_tread():
     assert [round(c.x, 3) for c in line] == [2.1, 2.4, 2.7, 2.7, 3.3, 3.3, 3.9, 3.9, 4.2, 4.5]
     # Each foot steps one planner step (0.6 m) at most; step-over-step swings 2.7 -> 3.9 (1.2 m).
     assert max(_feet_swing_length(line, i, s) for i in range(2, len(line)) for s in (LEFT, RIGHT)) == pytest.approx(0.6)
-    over = plan_contacts(footsteps)
+    over = plan_contacts(footsteps, OVER)
     assert [round(c.x, 3) for c in over] == [2.1, 2.4, 2.7, 3.3, 3.9, 4.2, 4.5]
     assert max(_feet_swing_length(over, i, s) for i in range(2, len(over)) for s in (LEFT, RIGHT)) == pytest.approx(1.2)
 

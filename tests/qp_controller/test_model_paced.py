@@ -8,7 +8,7 @@ import pytest
 
 from ltl_planner.environment.environment import Environment
 from ltl_planner.environment.footholds import FootholdModel, plan_contacts, plan_footholds
-from qp_controller.gait.robot_paced import RobotFootholds, model_paced_plan
+from qp_controller.gait.robot_paced import GUARD_LEVEL_MARGIN_M, RobotFootholds, model_paced_plan
 
 WORLD = Path(__file__).resolve().parents[2] / "config" / "environments" / "test_small.yaml"
 # On the ground, 0.5 m steps turning 0.3 rad once, then straight.
@@ -31,10 +31,14 @@ def test_the_robot_walks_the_contacts_and_feet_the_planner_checked(footholds):
         assert step.position_in_world[2] == pytest.approx(0.01)
     durations = np.diff([f.touchdown_time_s for f in plan.footsteps[1:]])
     assert durations == pytest.approx(0.4)
-    # The controller's step adaptation tests footholds with the same model.
+    # The controller's step adaptation tests footholds with the guard model: the planner's rules, but
+    # only the foot radius + GUARD_LEVEL_MARGIN_M (0.03 m) from a drop or the world's edge.
     x, y, z = plan.footsteps[3].position_in_world
     assert plan.foothold_admissible(x, y, z - 0.01)
-    assert not plan.foothold_admissible(4.45, 2.95, 0.0)  # 5 cm from the world's edge
+    assert GUARD_LEVEL_MARGIN_M == 0.02
+    assert plan.foothold_admissible(4.45, 2.95, 0.0)  # 5 cm from the world's edge
+    assert not footholds.admissible(4.45, 2.95, 0.0)  # the planner's model needs 8 cm
+    assert not plan.foothold_admissible(4.48, 2.98, 0.0)  # 2 cm
 
 
 def test_a_replacement_takes_over_from_the_feet_where_they_stand(footholds):

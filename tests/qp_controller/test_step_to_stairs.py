@@ -66,10 +66,14 @@ def test_a_slower_stair_step_is_given_to_both_feet_of_the_level_change(footholds
         assert durations[i - 2] == (0.5 if changes else 0.4), (i, levels)
 
 
-def test_by_default_a_level_change_is_one_step_over_step_robot_step(footholds):
-    default = RobotFootholds(footholds.environment, FootholdModel())
-    steps = model_paced_plan(POINTS, "left_foot", default).footsteps
-    assert len(steps) == 1 + len(plan_contacts(POINTS))
+def test_stairs_are_walked_step_to_by_default():
+    assert FootholdModel().step_to_rise_m == 0.1
+
+
+def test_with_step_to_rise_m_1_a_level_change_is_one_step_over_step_robot_step(footholds):
+    over = RobotFootholds(footholds.environment, FootholdModel(step_to_rise_m=1.0))
+    steps = model_paced_plan(POINTS, "left_foot", over).footsteps
+    assert len(steps) == 1 + len(plan_contacts(POINTS, over.model))
     swings = [np.linalg.norm(np.subtract(steps[i].position_in_world, steps[i - 2].position_in_world)[:2])
               for i in range(2, len(steps))]
     assert max(swings) == pytest.approx(1.2)
