@@ -44,6 +44,17 @@ class TaskMonitorDefaults:
 DEFAULTS = TaskMonitorDefaults()
 
 
+def time_ordered(taken: list, subscriptions: tuple) -> list:
+    """(subscription, message) pairs as the take loop returns them (grouped by topic) in the order
+    the automaton must read them: by header stamp, and at one stamp in the order of ``subscriptions``."""
+
+    def key(item):
+        subscription, message = item
+        return (message.header.stamp.sec, message.header.stamp.nanosec, subscriptions.index(subscription))
+
+    return sorted(taken, key=key)
+
+
 class TaskMonitorNode(Node):
     """Feeds a TaskMonitor from the take loop and publishes its state."""
 
@@ -111,7 +122,11 @@ class TaskMonitorNode(Node):
         """Take and process messages until stopped."""
         while not self.stop_requested.is_set() and rclpy.ok():
             self._take_loop.wait(WAIT_TIMEOUT_S)
-            for subscription, message in self._take_loop.take_all():
+            taken = self._take_loop.take_all()
+            # Tick k's /sim/com is published before the controller's diagnostics answering tick k.
+            taken = time_ordered(taken, (self._plan_subscription, self._com_subscription,
+                                         self._diagnostics_subscription))
+            for subscription, message in taken:
                 if subscription is self._plan_subscription:
                     self._start_task(message)
                 elif self._monitor is None:
