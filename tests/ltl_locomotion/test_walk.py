@@ -65,3 +65,9 @@ def test_env3_phi1_scenario_walks_the_foothold_model_plan():
     # Robot-paced: ~2 robot steps per planner step, every foot admissible for the walk's model.
     assert scenario.plan.step_count > 200
     assert scenario.plan.foothold_admissible is not None
+    # The robot-paced defaults: a 0.05 s double support between steps (the base yaw) and the stairs step-to.
+    assert scenario.config.step_double_support_s == 0.05
+    steps = scenario.plan.footsteps
+    swings = [float(np.linalg.norm(np.subtract(steps[i].position_in_world, steps[i - 2].position_in_world)[:2]))
+              for i in range(2, len(steps))]
+    assert max(swings) < 0.65  # step-over-step swings a foot two 0.6 m treads on (1.2 m)
