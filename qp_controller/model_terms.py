@@ -6,7 +6,6 @@ LOCAL_WORLD_ALIGNED (world axes, foot origin) and the drift J̇q̇ is the *class
 of the frame, which is what a point-contact no-slip constraint needs.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,35 +52,6 @@ class ModelTerms:
     joint_velocities_rad_s: np.ndarray
 
 
-def _quaternion_xyzw(rotation: list[list[float]]) -> tuple[float, float, float, float]:
-    """Unit quaternion (x, y, z, w) of a rotation matrix: Eigen's algorithm (as in
-    pin.Quaternion(R).normalize()), in plain floats because a 3x3 is too small for numpy calls
-    to pay off. Agrees with Pinocchio to 2.3e-16 (tests/qp_controller/test_tick_equivalence.py)."""
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = rotation
-    trace = m00 + m11 + m22
-    if trace > 0.0:
-        t = math.sqrt(trace + 1.0)
-        w = 0.5 * t
-        t = 0.5 / t
-        x, y, z = (m21 - m12) * t, (m02 - m20) * t, (m10 - m01) * t
-    else:
-        i = 1 if m11 > m00 else 0
-        if m22 > (m11 if i else m00):
-            i = 2
-        j, k = (i + 1) % 3, (i + 2) % 3
-        m = rotation
-        t = math.sqrt(m[i][i] - m[j][j] - m[k][k] + 1.0)
-        xyz = [0.0, 0.0, 0.0]
-        xyz[i] = 0.5 * t
-        t = 0.5 / t
-        w = (m[k][j] - m[j][k]) * t
-        xyz[j] = (m[j][i] + m[i][j]) * t
-        xyz[k] = (m[k][i] + m[i][k]) * t
-        x, y, z = xyz
-    norm = math.sqrt(x * x + y * y + z * z + w * w)
-    return x / norm, y / norm, z / norm, w / norm
-
-
 def state_from_observation(robot: RobotModel, observation: Observation) -> RobotState:
     """Build Pinocchio's (q, v) from a ground-truth observation, mapping joints by name.
 
@@ -102,7 +72,7 @@ def state_from_observation(robot: RobotModel, observation: Observation) -> Robot
     except KeyError as missing:
         raise StateError("observation joint name", str(missing)) from missing
     values = world_T_base[:3, 3].tolist()
-    values += _quaternion_xyzw(rotation)
+    values += base.quaternion_xyzw()
     values += joints_q
     values += (
         r00 * lx + r10 * ly + r20 * lz,

@@ -53,24 +53,6 @@ def stamp_ns(header) -> int:
     return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
 
 
-def quaternion_xyzw(rotation: np.ndarray) -> tuple:
-    """Unit quaternion (x, y, z, w) of a 3x3 rotation matrix, by Shepperd's method (stable for every rotation)."""
-    m = rotation
-    trace = m[0, 0] + m[1, 1] + m[2, 2]
-    if trace > 0.0:
-        s = 2.0 * np.sqrt(trace + 1.0)
-        return ((m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s)
-    i = int(np.argmax(np.diag(m)))
-    j, k = (i + 1) % 3, (i + 2) % 3
-    s = 2.0 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
-    q = [0.0, 0.0, 0.0, 0.0]
-    q[i] = 0.25 * s
-    q[j] = (m[j, i] + m[i, j]) / s
-    q[k] = (m[k, i] + m[i, k]) / s
-    q[3] = (m[k, j] - m[j, k]) / s
-    return tuple(q)
-
-
 def rotation_from_quaternion(x: float, y: float, z: float, w: float) -> np.ndarray:
     """3x3 rotation matrix of a unit quaternion (x, y, z, w)."""
     return np.array([
@@ -137,7 +119,7 @@ class ObservationEncoder:
         base = observation.base
         pose = state.base_pose_in_world
         pose.position.x, pose.position.y, pose.position.z = (float(v) for v in base.position_in_world)
-        qx, qy, qz, qw = quaternion_xyzw(base.world_R_base)
+        qx, qy, qz, qw = base.quaternion_xyzw()
         orientation = pose.orientation
         orientation.x, orientation.y, orientation.z, orientation.w = float(qx), float(qy), float(qz), float(qw)
         base_R_world = base.world_R_base.T
@@ -185,8 +167,8 @@ class ObservationEncoder:
 
 def _observation(tick_ns: int, names, positions, velocities, pose, twist, com_point, forces_by_foot) -> Observation:
     """The Observation of a tick's fields (geometry_msgs Pose, Twist, Point, Vector3 by foot)."""
-    world_R_base = rotation_from_quaternion(pose.orientation.x, pose.orientation.y, pose.orientation.z,
-                                            pose.orientation.w)
+    orientation_xyzw = (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w)
+    world_R_base = rotation_from_quaternion(*orientation_xyzw)
     world_T_base = np.eye(4)
     world_T_base[:3, :3] = world_R_base
     world_T_base[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
@@ -203,7 +185,7 @@ def _observation(tick_ns: int, names, positions, velocities, pose, twist, com_po
     return Observation(
         time_s=tick_ns * 1e-9,
         tick=tick_ns // 1_000_000,
-        base=BaseState(world_T_base, linear_in_world, angular_in_world),
+        base=BaseState(world_T_base, linear_in_world, angular_in_world, orientation_xyzw),
         joint_positions_rad=dict(zip(names, positions)),
         joint_velocities_rad_s=dict(zip(names, velocities)),
         com_position_in_world=np.array([com_point.x, com_point.y, com_point.z], dtype=float),

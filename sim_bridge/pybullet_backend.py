@@ -284,7 +284,7 @@ class PyBulletBackend(SimBackend):
         return Observation(
             time_s=self._tick * self.time_step_s,
             tick=self._tick,
-            base=BaseState(world_T_base, np.array(linear), np.array(angular)),
+            base=BaseState(world_T_base, np.array(linear), np.array(angular), quat),
             joint_positions_rad=positions,
             joint_velocities_rad_s=velocities,
             com_position_in_world=com,

@@ -45,7 +45,7 @@ def _reference_observe(backend: PyBulletBackend) -> Observation:
     return Observation(
         time_s=backend._tick * backend.time_step_s,
         tick=backend._tick,
-        base=BaseState(world_T_base, np.array(linear), np.array(angular)),
+        base=BaseState(world_T_base, np.array(linear), np.array(angular), quat),
         joint_positions_rad={n: s[0] for n, s in zip(backend.joint_names, joint_states)},
         joint_velocities_rad_s={n: s[1] for n, s in zip(backend.joint_names, joint_states)},
         com_position_in_world=(backend._base_mass * np.array(position) + backend._link_masses @ link_com) / total,

@@ -1,6 +1,6 @@
 """The lockstep codec: Observation -> tick messages -> Observation, on PyBullet's observations
 (DIRECT mode, a robot standing and one falling over) and on hand-made ones for the rotations
-Shepperd's method branches on.
+the quaternion algorithm branches on.
 
 Equality: what the messages carry as float64 (joints, base position, CoM, contact forces, the
 stamp) comes back exactly; what goes through the quaternion and the base-frame twist (orientation,
@@ -15,14 +15,13 @@ import pytest
 
 from ltl_locomotion.graph_contract import CONTACT_FEET
 from sim_bridge.backend import InitialState
-from sim_bridge.observation import BaseState, FootContact, Observation
+from sim_bridge.observation import BaseState, FootContact, Observation, quaternion_xyzw_of_rotation
 from sim_bridge.observation_messages import (
     CONTACT_FORCE_THRESHOLD_N,
     ObservationEncoder,
     foot_force_field,
     observation_from_messages,
     observation_from_state,
-    quaternion_xyzw,
     rotation_from_quaternion,
 )
 from sim_bridge.pybullet_backend import PyBulletBackend
@@ -80,7 +79,7 @@ def _hand_made(world_R_base: np.ndarray, tick: int = 1234) -> Observation:
     )
 
 
-# Rotations about each axis by pi (trace -1: Shepperd's three argmax branches), a general one
+# Rotations about each axis by pi (trace -1: the three largest-diagonal branches), a general one
 # (trace > 0) and one near pi about a skew axis (trace < 0).
 HAND_MADE_ROTATIONS = {
     "identity": np.eye(3),
@@ -105,6 +104,11 @@ def _assert_round_trip(observation: Observation, decoded: Observation) -> None:
     assert decoded.joint_positions_rad == {n: float(v) for n, v in observation.joint_positions_rad.items()}
     assert decoded.joint_velocities_rad_s == {n: float(v) for n, v in observation.joint_velocities_rad_s.items()}
     np.testing.assert_array_equal(decoded.base.position_in_world, observation.base.position_in_world)
+    # The measured quaternion travels as it is (no rotation matrix in between); a hand-made
+    # observation's is derived from its rotation once, by the encoder.
+    assert decoded.base.orientation_xyzw == observation.base.quaternion_xyzw()
+    if observation.base.orientation_xyzw is not None:
+        assert decoded.base.orientation_xyzw == observation.base.orientation_xyzw
     np.testing.assert_allclose(decoded.base.world_R_base, observation.base.world_R_base, rtol=0, atol=ATOL)
     np.testing.assert_array_equal(decoded.base.world_T_base[3], [0.0, 0.0, 0.0, 1.0])
     np.testing.assert_allclose(decoded.base.linear_velocity_base_in_world,
@@ -177,7 +181,8 @@ def test_decoded_messages_encode_to_the_same_messages(pybullet_observations):
 
 def test_quaternion_of_a_rotation_is_its_inverse():
     for rotation in HAND_MADE_ROTATIONS.values():
-        np.testing.assert_allclose(rotation_from_quaternion(*quaternion_xyzw(rotation)), rotation, rtol=0, atol=ATOL)
+        quaternion = quaternion_xyzw_of_rotation(rotation.tolist())
+        np.testing.assert_allclose(rotation_from_quaternion(*quaternion), rotation, rtol=0, atol=ATOL)
 
 
 def _assert_same_observation(got: Observation, expected: Observation) -> None:
@@ -185,6 +190,7 @@ def _assert_same_observation(got: Observation, expected: Observation) -> None:
     assert got.joint_positions_rad == expected.joint_positions_rad
     assert got.joint_velocities_rad_s == expected.joint_velocities_rad_s
     np.testing.assert_array_equal(got.base.world_T_base, expected.base.world_T_base)
+    assert got.base.orientation_xyzw == expected.base.orientation_xyzw
     np.testing.assert_array_equal(got.base.linear_velocity_base_in_world, expected.base.linear_velocity_base_in_world)
     np.testing.assert_array_equal(got.base.angular_velocity_base_in_world,
                                   expected.base.angular_velocity_base_in_world)
