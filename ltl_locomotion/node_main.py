@@ -6,9 +6,11 @@ line naming the problem (never a traceback). Only what differs is passed in.
 """
 
 import sys
+import time
 from typing import Callable, Optional, Sequence, Tuple, Type
 
 import rclpy
+from rclpy.duration import Duration
 from rclpy.signals import SignalHandlerOptions
 
 from ltl_locomotion.node_help import exit_if_help_requested
@@ -16,6 +18,33 @@ from ltl_locomotion.stop_signals import install_stop_handlers
 
 #: Exit code of a node that refused to start on invalid configuration.
 EXIT_INVALID_CONFIGURATION = 2
+
+#: How long a stopping node waits for its subscribers to acknowledge what it published [s].
+FLUSH_TIMEOUT_S = 2.0
+
+
+def flush_publishers(node, timeout_s: float = FLUSH_TIMEOUT_S) -> list:
+    """Wait until every subscriber acknowledged every sample of ``node``'s reliable publishers.
+
+    A participant that is destroyed drops what DDS has not delivered yet: on a busy machine the
+    controller's last command reached the simulator but not the recorder (a tick stepped with a
+    command the bag lacks). Waiting for the acknowledgements before destroy_node closes that gap;
+    best-effort publishers return at once. Returns the topics still unacknowledged after
+    ``timeout_s`` (each also logged as a warning, so a short bag tail is never silent).
+    """
+    unacknowledged = []
+    # One deadline for all of them: a subscriber that died unnoticed (SIGKILL) must not hold up the
+    # stop once per topic, past the launcher's SIGINT grace.
+    deadline_s = time.monotonic() + timeout_s
+    for publisher in list(node.publishers):
+        remaining_ns = max(0, int((deadline_s - time.monotonic()) * 1e9))
+        if not publisher.wait_for_all_acked(Duration(nanoseconds=remaining_ns)):
+            unacknowledged.append(publisher.topic_name)
+    if unacknowledged:
+        node.get_logger().warning(
+            f"stopping with samples on {', '.join(unacknowledged)} not acknowledged by every subscriber within "
+            f"{timeout_s} s: a recorder may lack this node's last messages")
+    return unacknowledged
 
 
 def run_take_loop_node(
@@ -46,6 +75,7 @@ def run_take_loop_node(
         try:
             return node.run() or 0
         finally:
+            flush_publishers(node)
             node.destroy_node()
     finally:
         rclpy.try_shutdown()
