@@ -213,8 +213,12 @@ class PlannerNode(Node):
             detail = "translating the task and searching"
         else:
             boundary = self._step_boundary
+            # The version's stamp says which of the controller's republished versions was used: the
+            # planner's clock (/clock at 100 Hz) cannot, since the two arrive by different writers.
+            published_s = boundary.header.stamp.sec + boundary.header.stamp.nanosec * 1e-9
             detail = (f"translating the task and searching from step boundary {start.touchdown_index} of the walk "
-                      f"(touchdown expected at t = {boundary.touchdown_time_s:.3f} s)")
+                      f"(version published at t = {published_s:.3f} s, touchdown expected at t = "
+                      f"{boundary.touchdown_time_s:.3f} s)")
             self.get_logger().info(
                 f"task {job_id}: the robot is walking; planning from step boundary {start.touchdown_index}: "
                 f"p_0 = ({start.position_xy[0]:.3f}, {start.position_xy[1]:.3f}) m, heading "

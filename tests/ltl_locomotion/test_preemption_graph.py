@@ -168,14 +168,16 @@ def test_task_2_mid_walk_is_walked_from_the_next_step_boundary_without_a_fall(pr
     plans = {m.task: m for m in messages["/plan/footsteps"]}
     assert set(plans) == {TASK_1, TASK_2}
     boundary_index = int(re.search(r"from step boundary (\d+) of the walk", status_2[1].detail).group(1))
-    # The plan starts on the boundary's foot, at the boundary's foothold (the latest version of
-    # the boundary before the task arrived: the controller republishes it as the swing target moves).
+    # The plan starts on the boundary's foot, at the boundary's foothold: of the version the planner
+    # names (the controller republishes a boundary as the swing target moves). Which version that is
+    # cannot be told from the stamps: the planner's clock and the boundaries come by different writers.
     foot, p0_position = initial_stance_position(plans[TASK_2])
-    received_s = _stamp_s(status_2[0].header)
+    version_ms = round(1000 * float(re.search(r"version published at t = ([0-9.]+) s", status_2[0].detail).group(1)))
     versions = [m for m in messages["/controller/step_boundary"]
-                if m.touchdown_index == boundary_index and _stamp_s(m.header) <= received_s]
-    assert versions, [(m.touchdown_index, _stamp_s(m.header)) for m in messages["/controller/step_boundary"]]
-    boundary = versions[-1]
+                if m.touchdown_index == boundary_index and round(1000 * _stamp_s(m.header)) == version_ms]
+    assert len(versions) == 1, (version_ms, [(m.touchdown_index, _stamp_s(m.header))
+                                             for m in messages["/controller/step_boundary"]])
+    boundary = versions[0]
     assert foot == ("left_foot", "right_foot")[boundary.stance_foot]
     stance = np.array([boundary.stance_position.x, boundary.stance_position.y])
     assert np.linalg.norm(p0_position[:2] - stance) < 1e-6, (p0_position, stance)
