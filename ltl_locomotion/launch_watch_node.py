@@ -1,6 +1,7 @@
 """The launcher's own ROS participant: sends the initial task and listens to the run's verdict topics."""
 
 import threading
+import time
 
 from rclpy.node import Node
 from std_msgs.msg import String
@@ -19,6 +20,9 @@ class LaunchWatchNode(Node):
         self._readers = tuple(readers)
         self._lock = threading.Lock()
         self._observation = RunObservation(task=initial_task or "")
+        # (simulated time [s], time.monotonic() [s]) of the first stepped tick's diagnostics: the
+        # run's real-time factor is taken from there, not from the last report period alone.
+        self._first_stepped = None
         self._initial_task = initial_task
         self._task_sent = False
         self._task_publisher = self.create_publisher(graph.TASK.message_type, graph.TASK.name, graph.DEFAULT_QOS)
@@ -58,11 +62,15 @@ class LaunchWatchNode(Node):
         self.get_logger().info(f"sent task {self._initial_task!r} on {graph.TASK.name}")
 
     def _on_sim_diagnostics(self, message: SimDiagnostics) -> None:
+        now_s = time.monotonic()
         with self._lock:
-            self._observation.sim_time_s = max(
-                self._observation.sim_time_s, message.header.stamp.sec + 1e-9 * message.header.stamp.nanosec
-            )
-            self._observation.real_time_factor = message.real_time_factor
+            stamp_s = message.header.stamp.sec + 1e-9 * message.header.stamp.nanosec
+            self._observation.sim_time_s = max(self._observation.sim_time_s, stamp_s)
+            if self._first_stepped is None and message.tick > 0:
+                self._first_stepped = (stamp_s, now_s)
+            elif self._first_stepped is not None and now_s > self._first_stepped[1]:
+                first_sim_s, first_wall_s = self._first_stepped
+                self._observation.real_time_factor = (stamp_s - first_sim_s) / (now_s - first_wall_s)
             self._observation.missed_commands = message.missed_commands
             self._observation.fell = message.fell
             self._observation.fall_detail = message.detail

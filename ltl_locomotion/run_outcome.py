@@ -26,7 +26,8 @@ class RunObservation:
 
     Attributes:
         sim_time_s: latest simulation time seen on /clock or /sim/diagnostics [s].
-        real_time_factor: latest reported simulated/wall time ratio [-].
+        real_time_factor: simulated over wall time of the walk so far, from the first stepped tick's
+            /sim/diagnostics to the latest (SimDiagnostics itself reports its last period's) [-].
         missed_commands: lockstep misses reported by the simulator [-].
         fell, fall_detail: fall flag and reason from /sim/diagnostics.
         planner_state, planner_detail: latest /planner/status.
