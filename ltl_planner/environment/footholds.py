@@ -9,12 +9,12 @@ adaptation use the same functions and numbers.
 API (stable; extended, never renamed):
 
     from ltl_planner.environment.footholds import (
-        FootholdModel, FootholdCheck, Contact, LEFT, RIGHT, load_foothold_model,
+        FootholdModel, FootholdCheck, Contact, LEFT_SIDE, RIGHT_SIDE, load_foothold_model,
         foot_position_in_world, foothold_admissible, lateral_separation_check, swing_path_check,
         step_contacts, step_admissible, plan_contacts, plan_footholds, check_plan)
 
     model = FootholdModel()                                   # or load_foothold_model(path, key)
-    xy = foot_position_in_world((x, y), heading_rad, LEFT)    # LEFT = +1, RIGHT = -1 (also "left_foot")
+    xy = foot_position_in_world((x, y), heading_rad, LEFT_SIDE)    # LEFT_SIDE = +1, RIGHT_SIDE = -1 (also "left_foot")
     check = foothold_admissible(env, xy, level_height_m, model)
     check.ok, check.rule, check.distance_m, check.required_m, check.reason
     contacts = step_contacts(Contact(x, y, z, heading), Contact(...))  # the robot contacts of a planner step
@@ -81,8 +81,10 @@ from ltl_planner.exceptions import FootholdConfigError
 HEIGHT_TOLERANCE_M = 1e-6
 # Steepest ramp a foot may stand on [m/m] (Environment.MAX_FOOT_SLOPE, repeated to avoid a cycle).
 MAX_FOOT_SLOPE = 0.5
-LEFT, RIGHT = 1, -1
-SIDE_OF_FOOT = {"left_foot": LEFT, "right_foot": RIGHT, "left": LEFT, "right": RIGHT}
+# The lateral sign of a foot about the CoM line (+1 left, -1 right); not Footstep.msg's foot values
+# (ltl_planner.plan_outcome.LEFT / RIGHT, 0 / 1).
+LEFT_SIDE, RIGHT_SIDE = 1, -1
+SIDE_OF_FOOT = {"left_foot": LEFT_SIDE, "right_foot": RIGHT_SIDE, "left": LEFT_SIDE, "right": RIGHT_SIDE}
 RULES = ("world_edge", "obstacle", "off_level", "level_edge", "edge_distance", "crossed", "swing_obstacle",
          "leg_obstacle")
 # Bucket size of the terrain-cell index [m] (a speed-up only: every bucket lists all cells that
@@ -241,14 +243,14 @@ def _side(side) -> int:
         if side not in SIDE_OF_FOOT:
             raise ValueError(f"unknown foot side {side!r}; expected one of {', '.join(SIDE_OF_FOOT)} or +1/-1")
         return SIDE_OF_FOOT[side]
-    if side not in (LEFT, RIGHT):
+    if side not in (LEFT_SIDE, RIGHT_SIDE):
         raise ValueError(f"unknown foot side {side!r}; expected +1 (left) or -1 (right)")
     return int(side)
 
 
 def foot_position_in_world(line_point_xy, heading_rad: float, side,
                            model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> tuple:
-    """Foot (x, y) [m] half the step width to ``side`` (LEFT +1 / RIGHT -1) of the line point, across
+    """Foot (x, y) [m] half the step width to ``side`` (LEFT_SIDE +1 / RIGHT_SIDE -1) of the line point, across
     ``heading_rad``."""
     s = _side(side)
     half = model.half_width_m
@@ -505,7 +507,7 @@ def lateral_separation_check(stance_in_world_xy, landing_in_world_xy, landing_he
     dy = float(landing_in_world_xy[1]) - float(stance_in_world_xy[1])
     lateral = s * (math.cos(landing_heading_rad) * dy - math.sin(landing_heading_rad) * dx)
     if lateral < model.lateral_separation_min_m:
-        foot = "left" if s == LEFT else "right"
+        foot = "left" if s == LEFT_SIDE else "right"
         return _fail("crossed", lateral, model.lateral_separation_min_m,
                      f"{foot} foot landing at {_xy(float(landing_in_world_xy[0]), float(landing_in_world_xy[1]))} is "
                      f"{lateral:.3f} m to its side of the stance foot at "
@@ -644,7 +646,7 @@ def leg_sweep_check(env, lift_off: Contact, touchdown: Contact, side,
     for k, (ox0, oy0, ox1, oy1) in enumerate(fm.obstacles):
         d = quad_box_distance(quad, ox0, oy0, ox1, oy1)
         if d < model.leg_clearance_m:
-            foot = "left" if s == LEFT else "right"
+            foot = "left" if s == LEFT_SIDE else "right"
             return _fail("leg_obstacle", d, model.leg_clearance_m,
                          f"the {foot} leg swinging {_xy(*fa)} -> {_xy(*fb)} (knee {model.leg_ahead_m:g} m ahead of the "
                          f"foot, thigh {model.leg_behind_m:g} m behind it) sweeps {d:.3f} m from obstacle "
@@ -725,13 +727,13 @@ def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: C
     standing = contacts[-1:] if changes_level(a, Contact(*to_contact)) else contacts
     half = model.half_width_m
     for c in standing:
-        for side in (LEFT, RIGHT):
+        for side in (LEFT_SIDE, RIGHT_SIDE):
             check = foothold_admissible(env, _foot(c, side, half), c.z, model, (c.x, c.y))
             if not check.ok:
                 return check
     stance = a
     for c in contacts:
-        for side in (LEFT, RIGHT):
+        for side in (LEFT_SIDE, RIGHT_SIDE):
             check = lateral_separation_check(_foot(stance, -side, half), _foot(c, side, half), c.heading, side, model)
             if not check.ok:
                 return check
@@ -739,12 +741,12 @@ def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: C
     # The foot landing on contacts[i] swung from the contact two robot steps before it.
     line = (prev, a, *contacts)
     for i in range(2, len(line)):
-        for side in (LEFT, RIGHT):
+        for side in (LEFT_SIDE, RIGHT_SIDE):
             check = swing_path_check(env, _foot(line[i - 2], side, half), _foot(line[i], side, half), model)
             if not check.ok:
                 return check
     for i in range(2, len(line)):
-        for side in (LEFT, RIGHT):
+        for side in (LEFT_SIDE, RIGHT_SIDE):
             check = leg_sweep_check(env, line[i - 2], line[i], side, model)
             if not check.ok:
                 return check
@@ -822,7 +824,7 @@ def step_ok(fm: FootholdMap, previous: Contact, a: Contact, b: Contact) -> bool:
 def start_admissible(env, start: Contact, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
     """Both feet of the plan's start contact p_0."""
     c = Contact(*start)
-    for side in (LEFT, RIGHT):
+    for side in (LEFT_SIDE, RIGHT_SIDE):
         check = foothold_admissible(env, _foot(c, side, model.half_width_m), c.z, model, (c.x, c.y))
         if not check.ok:
             return check
@@ -842,7 +844,7 @@ def plan_footholds(footsteps, model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> 
     """[(contact index, side, foot (x, y), level z, heading)] of both feet at every robot contact of the plan."""
     out = []
     for i, c in enumerate(plan_contacts(footsteps, model)):
-        for side in (LEFT, RIGHT):
+        for side in (LEFT_SIDE, RIGHT_SIDE):
             out.append((i, side, _foot(c, side, model.half_width_m), c.z, c.heading))
     return out
 

@@ -37,16 +37,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ltl_planner.plan_outcome import LEFT, RIGHT
 from qp_controller.controller_config import FOOT_RADIUS_M
 from qp_controller.exceptions import PlanConversionError, PlanError
 from qp_controller.gait.robot_paced import RobotFootholds, model_paced_plan, robot_paced_plan
 from qp_controller.lip_plan import _com_samples
 from qp_controller.plan import Footstep, WalkingPlan
 
-# Footstep.msg's foot values: a core reads the messages by their fields and cannot import them
-# (tests/ltl_locomotion/test_planner_node_messages.py checks they agree).
-LEFT = 0
-RIGHT = 1
 _FOOT_NAMES = {LEFT: "left_foot", RIGHT: "right_foot"}
 
 

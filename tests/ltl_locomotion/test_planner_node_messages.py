@@ -63,8 +63,8 @@ def test_footstep_messages_name_the_planners_feet_as_footstep_msg_does(outcome):
 
 
 def test_the_controllers_conversion_reads_the_feet_as_footstep_msg_names_them():
-    # The conversion is a core and reads /plan/footsteps by its fields, so it keeps the message's values.
-    assert (conversion.LEFT, conversion.RIGHT) == (Footstep.LEFT, Footstep.RIGHT)
+    # The conversion is a core and reads /plan/footsteps by its fields, with the planner's values.
+    assert (conversion.foot_name(Footstep.LEFT), conversion.foot_name(Footstep.RIGHT)) == ("left_foot", "right_foot")
 
 
 def test_plan_markers_replace_the_previous_plan_and_colour_the_path_by_state(outcome):

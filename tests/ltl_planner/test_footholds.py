@@ -10,8 +10,8 @@ import pytest
 
 from ltl_planner.environment import Environment
 from ltl_planner.environment.footholds import (
-    LEFT,
-    RIGHT,
+    LEFT_SIDE,
+    RIGHT_SIDE,
     Contact,
     FootholdModel,
     check_plan,
@@ -69,9 +69,9 @@ def stairs(tmp_path_factory):
 
 
 def test_feet_stand_half_the_step_width_to_their_side_of_the_line_point():
-    assert foot_position_in_world((1.0, 2.0), 0.0, LEFT) == pytest.approx((1.0, 2.1))
+    assert foot_position_in_world((1.0, 2.0), 0.0, LEFT_SIDE) == pytest.approx((1.0, 2.1))
     assert foot_position_in_world((1.0, 2.0), 0.0, "right_foot") == pytest.approx((1.0, 1.9))
-    x, y = foot_position_in_world((0.0, 0.0), math.pi / 2, LEFT)
+    x, y = foot_position_in_world((0.0, 0.0), math.pi / 2, LEFT_SIDE)
     assert (x, y) == pytest.approx((-0.1, 0.0))
     with pytest.raises(ValueError, match="unknown foot side 'middle'"):
         foot_position_in_world((0, 0), 0.0, "middle")
@@ -146,14 +146,14 @@ def test_obstacle_and_world_edge(stairs):
 
 def test_crossed_step_is_rejected_with_its_lateral_offset():
     # Right stance foot at (0, -0.1); the left foot lands 0.6 m ahead on a line turned 0.3 rad left.
-    landing = foot_position_in_world((0.6, 0.0), 0.3, LEFT)
-    check = lateral_separation_check((0.0, -0.1), landing, 0.3, LEFT, MODEL)
+    landing = foot_position_in_world((0.6, 0.0), 0.3, LEFT_SIDE)
+    check = lateral_separation_check((0.0, -0.1), landing, 0.3, LEFT_SIDE, MODEL)
     assert not check.ok and check.rule == "crossed"
     assert check.distance_m == pytest.approx(-0.6 * math.sin(0.3) + 0.1 + 0.1 * math.cos(0.3), abs=1e-9)
     assert "in the landing heading's frame; the rule crossed needs >= 0.080 m" in check.reason
-    assert lateral_separation_check((0.0, -0.1), (0.3, 0.1), 0.0, LEFT, MODEL).ok
+    assert lateral_separation_check((0.0, -0.1), (0.3, 0.1), 0.0, LEFT_SIDE, MODEL).ok
     # A truly crossed step: the right foot lands left of the left stance foot.
-    check = lateral_separation_check((0.0, 0.1), (0.3, 0.15), 0.0, RIGHT, MODEL)
+    check = lateral_separation_check((0.0, 0.1), (0.3, 0.15), 0.0, RIGHT_SIDE, MODEL)
     assert check.rule == "crossed" and check.distance_m == pytest.approx(-0.05)
 
 
@@ -234,7 +234,7 @@ def test_every_foothold_of_the_shipped_plans_passes_the_model(case):
     assert check_plan(env, result.footsteps, STEP_TO) == []
     line = plan_contacts(result.footsteps, STEP_TO)
     for i in range(2, len(line)):
-        for side in (LEFT, RIGHT):
+        for side in (LEFT_SIDE, RIGHT_SIDE):
             start = foot_position_in_world((line[i - 2].x, line[i - 2].y), line[i - 2].heading, side, STEP_TO)
             end = foot_position_in_world((line[i].x, line[i].y), line[i].heading, side, STEP_TO)
             assert math.dist(start, end) <= 0.65, (i, side)  # 0.6 m and an outer foot's turn

@@ -9,8 +9,8 @@ import pytest
 
 from ltl_planner.environment import Environment
 from ltl_planner.environment.footholds import (
-    LEFT,
-    RIGHT,
+    LEFT_SIDE,
+    RIGHT_SIDE,
     Contact,
     FootholdModel,
     foot_position_in_world,
@@ -26,6 +26,8 @@ from ltl_planner.environment.footholds import (
 from ltl_planner.planner import plan
 from ltl_planner.search.compiled import core_available, probe_steps
 from ltl_planner.tasks import load_tasks
+
+SIDES = (LEFT_SIDE, RIGHT_SIDE)
 
 # Flat 6 x 4 m world with a 0.4 x 0.4 m crate and a 0.15 m stair (tread x in [3.0, 3.6]) up to a
 # 0.30 m level beyond x = 3.6, 1.6 m wide (y in [2.2, 3.8]).
@@ -86,10 +88,10 @@ def test_a_level_change_is_walked_step_to_so_no_swing_skips_a_tread():
     line = plan_contacts(footsteps, STEP_TO)
     assert [round(c.x, 3) for c in line] == [2.1, 2.4, 2.7, 2.7, 3.3, 3.3, 3.9, 3.9, 4.2, 4.5]
     # Each foot steps one planner step (0.6 m) at most; step-over-step swings 2.7 -> 3.9 (1.2 m).
-    assert max(_feet_swing_length(line, i, s) for i in range(2, len(line)) for s in (LEFT, RIGHT)) == pytest.approx(0.6)
+    assert max(_feet_swing_length(line, i, s) for i in range(2, len(line)) for s in SIDES) == pytest.approx(0.6)
     over = plan_contacts(footsteps, OVER)
     assert [round(c.x, 3) for c in over] == [2.1, 2.4, 2.7, 3.3, 3.9, 4.2, 4.5]
-    assert max(_feet_swing_length(over, i, s) for i in range(2, len(over)) for s in (LEFT, RIGHT)) == pytest.approx(1.2)
+    assert max(_feet_swing_length(over, i, s) for i in range(2, len(over)) for s in SIDES) == pytest.approx(1.2)
 
 
 def test_quad_box_distance_sees_edges_and_a_box_inside():
@@ -106,13 +108,13 @@ def test_a_turn_swings_the_knee_onto_a_crate_the_foot_path_clears(world):
     # the knee 0.4 m ahead of the landing foot comes within 0.05 m of the crate.
     lift_off = Contact(1.4, 0.8, 0.0, 0.0)
     touchdown = Contact(1.85, 0.69, 0.0, 0.6)
-    check = leg_sweep_check(world, lift_off, touchdown, LEFT, MODEL)
+    check = leg_sweep_check(world, lift_off, touchdown, LEFT_SIDE, MODEL)
     assert not check.ok and check.rule == "leg_obstacle" and check.distance_m < 0.05
     assert "the left leg swinging" in check.reason and "obstacle 'crate'" in check.reason
     # Straight on, the same feet keep the knee clear.
-    assert leg_sweep_check(world, lift_off, Contact(1.85, 0.69, 0.0, 0.0), LEFT, MODEL).ok
+    assert leg_sweep_check(world, lift_off, Contact(1.85, 0.69, 0.0, 0.0), LEFT_SIDE, MODEL).ok
     # The rule is the leg's, not the foot's: with no leg reach it passes.
-    assert leg_sweep_check(world, lift_off, touchdown, LEFT, FootholdModel(leg_ahead_m=0.0, leg_behind_m=0.0)).ok
+    assert leg_sweep_check(world, lift_off, touchdown, LEFT_SIDE, FootholdModel(leg_ahead_m=0.0, leg_behind_m=0.0)).ok
 
 
 def test_the_thigh_behind_a_landing_foot_counts(world):
@@ -120,11 +122,11 @@ def test_the_thigh_behind_a_landing_foot_counts(world):
     # behind the foot reaches into the crate.
     lift_off = Contact(2.2, 1.53, 0.0, math.pi / 2)
     touchdown = Contact(2.2, 1.61, 0.0, math.pi / 2)
-    foot = foot_position_in_world((touchdown.x, touchdown.y), touchdown.heading, RIGHT, MODEL)
+    foot = foot_position_in_world((touchdown.x, touchdown.y), touchdown.heading, RIGHT_SIDE, MODEL)
     assert foot[1] - 1.4 == pytest.approx(0.21)
-    check = leg_sweep_check(world, lift_off, touchdown, RIGHT, MODEL)
+    check = leg_sweep_check(world, lift_off, touchdown, RIGHT_SIDE, MODEL)
     assert not check.ok and check.rule == "leg_obstacle"
-    assert leg_sweep_check(world, lift_off, touchdown, RIGHT, FootholdModel(leg_behind_m=0.0)).ok
+    assert leg_sweep_check(world, lift_off, touchdown, RIGHT_SIDE, FootholdModel(leg_behind_m=0.0)).ok
 
 
 def test_a_step_whose_leg_sweeps_the_crate_is_inadmissible_in_both_engines(world):
