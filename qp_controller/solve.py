@@ -48,9 +48,9 @@ _STATUS = {
 }
 #: Statuses after which a warm-started solve is retried once from a cold start: a warm start
 #: from another contact phase can make ProxQP's infeasibility test fire after 2-4 iterations on a
-#: feasible problem (seen on ~1 % of walking ticks); a capped-out solve is not retried, so a
-#: failing tick costs at most one capped attempt plus, for infeasibility, one more.
-_RETRY_COLD = frozenset({"primal_infeasible", "dual_infeasible"})
+#: feasible problem, or run it to the iteration cap at a lift-off (docs/faults_control.md,
+#: "Solver settings"); a failing tick costs at most two capped attempts.
+_RETRY_COLD = frozenset({"primal_infeasible", "dual_infeasible", "max_iterations"})
 #: The pre-check's statuses (module docstring): ProxQP was not called.
 PRECHECK_STATUSES = ("not_finite_problem", "infeasible_bounds")
 

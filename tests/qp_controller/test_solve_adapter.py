@@ -104,6 +104,18 @@ def test_iteration_caps_bound_the_reported_work():
     assert 0 < solution.iterations <= settings.max_total_iterations == 4
 
 
+def test_a_warm_attempt_that_reaches_the_cap_is_retried_cold_once():
+    # min 1/2 |x|^2 - 100 (x0 + x1) s.t. x0 = x1, x0 <= 1 needs more than two outer iterations.
+    settings = SolverSettings(max_iterations=2)
+    solver = ProxQpSolver(settings)
+    assert solve_qp(_problem(np.eye(2), [0.0, 0.0], [[1.0, -1.0]], [0.0], [[1.0, 0.0]], [-1e20], [1e20]), solver).found
+    solution = solve_qp(_problem(np.eye(2), [-100.0, -100.0], [[1.0, -1.0]], [0.0], [[1.0, 0.0]], [-1e20], [1.0]),
+                        solver)
+    assert solution.status == "max_iterations" and not solution.found
+    assert solution.cold_retry
+    assert 0 < solution.iterations <= 2 * settings.max_total_iterations
+
+
 def test_wall_clock_guard_reports_but_never_changes_the_solution():
     patient = solve_qp(_known(), ProxQpSolver(SolverSettings(wall_clock_guard_s=float("inf"))))
     hasty = solve_qp(_known(), ProxQpSolver(SolverSettings(wall_clock_guard_s=0.0)))
