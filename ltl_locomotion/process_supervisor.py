@@ -2,9 +2,12 @@
 
 The process side of ``ltl_launch``, kept free of ROS so it can be tested on its own. Mirrors the
 behaviour of ``ros2 launch``: coloured ``[name-N]`` line prefixes, a required process that dies
-brings the whole graph down, and shutdown escalates SIGINT -> SIGTERM -> SIGKILL.
+brings the whole graph down, and shutdown escalates SIGINT -> SIGTERM -> SIGKILL. On Linux every
+child asks, before it executes its program, for SIGTERM when the launcher dies, so that even a
+SIGKILLed launcher leaves no node behind, also one that was still importing.
 """
 
+import ctypes
 import os
 import signal
 import subprocess
@@ -16,6 +19,20 @@ from dataclasses import dataclass, field
 # ANSI colours cycled over processes, as ros2 launch does, so interleaved logs stay readable.
 _COLOURS = ("\033[32m", "\033[34m", "\033[35m", "\033[36m", "\033[33m", "\033[91m", "\033[94m")
 _RESET = "\033[0m"
+_PR_SET_PDEATHSIG = 1
+try:
+    # Resolved here, not in the child: between fork and exec the child may only call what needs no
+    # lock another thread of ours could hold (the relay threads run while later nodes start).
+    _PRCTL = ctypes.CDLL(None, use_errno=True).prctl
+except (OSError, AttributeError):
+    _PRCTL = None  # not Linux: the launcher's own shutdown path still stops its nodes
+
+
+def _terminate_with_launcher() -> None:
+    """Between fork and exec: SIGTERM when the launcher dies. The request survives exec (and the ROS
+    wheels' re-exec) and covers the node's imports, before its own stop handlers exist
+    (ltl_locomotion.stop_signals, which also handles a launcher that died before this)."""
+    _PRCTL(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
 
 
 @dataclass(frozen=True)
@@ -91,6 +108,7 @@ class Supervisor:
                 env=spec.environment,
                 start_new_session=True,
                 bufsize=0,
+                preexec_fn=_terminate_with_launcher if _PRCTL is not None else None,
             )
             self.log(f"[INFO] [launch]: process started with pid [{process.pid}]: {spec.name}")
             relay = threading.Thread(

@@ -98,19 +98,21 @@ def test_a_controller_that_stops_answering_ends_the_run_as_a_named_failure():
 def test_nodes_do_not_outlive_a_launcher_killed_with_sigkill():
     process = launcher(["--env", TEST_WORLD, "--nodes", "planner_node,task_monitor"], private_domain_id(6))
     try:
-        pids = [int(process.wait_for_line(rf"process started with pid \[(\d+)\]: {name}", timeout_s=60).group(1))
-                for name in ("planner_node", "task_monitor")]
+        pids = {name: int(process.wait_for_line(rf"process started with pid \[(\d+)\]: {name}", timeout_s=60).group(1))
+                for name in ("planner_node", "task_monitor")}
+        # The task monitor may still be importing here on a busy machine; it must go all the same.
         process.wait_for_line(PLANNER_READY, timeout_s=30)
         process.process.kill()
         process.wait(timeout_s=60)
-        deadline = time.monotonic() + 10.0
-        alive = pids
+        # A liveness bound, not a timing goal: the nodes go within a second on a quiet machine.
+        deadline = time.monotonic() + 30.0
+        alive = dict(pids)
         while alive and time.monotonic() < deadline:
             time.sleep(0.1)
-            alive = [pid for pid in pids if _running(pid)]
+            alive = {name: pid for name, pid in pids.items() if _running(pid)}
     finally:
         process.kill_tree()
-    assert not alive, f"nodes {alive} survived their launcher"
+    assert not alive, f"nodes {alive} survived their launcher by 30 s; its output:\n{process.text()[-3000:]}"
 
 
 def _running(pid: int) -> bool:
