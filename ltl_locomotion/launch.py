@@ -250,8 +250,11 @@ def main(argv: list | None = None) -> int:
     received_signals = []
 
     def _on_signal(signal_number, _frame):
+        # Set once: a second signal inside the first one's Event.set would wait on its own lock.
+        first = not received_signals
         received_signals.append(signal_number)
-        stop_requested.set()
+        if first:
+            stop_requested.set()
 
     signal.signal(signal.SIGINT, _on_signal)
     signal.signal(signal.SIGTERM, _on_signal)

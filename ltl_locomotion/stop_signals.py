@@ -18,9 +18,16 @@ _PR_SET_PDEATHSIG = 1
 def install_stop_handlers() -> threading.Event:
     """Route SIGINT and SIGTERM to the returned Event (set on the first one)."""
     stop_requested = threading.Event()
+    received = []
 
-    def _request_stop(_signal_number, _frame) -> None:
-        stop_requested.set()
+    def _request_stop(signal_number, _frame) -> None:
+        # Set once: a second signal can run this handler inside the first one's Event.set, which
+        # holds the Event's lock (not reentrant), and the node then hangs for ever (seen: a
+        # planner_node orphaned by a SIGKILLed launcher, hit by its SIGTERM and a clean-up signal).
+        first = not received
+        received.append(signal_number)
+        if first:
+            stop_requested.set()
 
     signal.signal(signal.SIGINT, _request_stop)
     signal.signal(signal.SIGTERM, _request_stop)
