@@ -38,6 +38,15 @@ def private_domain_id(key: int) -> int:
     return _LEASES[key].domain_id
 
 
+def process_running(pid: int) -> bool:
+    """Whether ``pid`` is alive (a zombie, dead but not yet reaped, counts as gone)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().split(")")[-1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
 def ros_environment(domain_id: int) -> dict:
     """The test process environment with its own domain and unbuffered children."""
     environment = dict(os.environ)

@@ -10,7 +10,7 @@ import pytest
 
 # Importlib mode puts no test folder on sys.path; the shared helpers sit beside this file.
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from graph_test_processes import TEST_WORLD, launcher, private_domain_id  # noqa: E402
+from graph_test_processes import TEST_WORLD, launcher, private_domain_id, process_running  # noqa: E402
 
 PLANNER_READY = r"\[planner_node-\d+\] .*waiting for tasks on /task"
 
@@ -109,15 +109,8 @@ def test_nodes_do_not_outlive_a_launcher_killed_with_sigkill():
         alive = dict(pids)
         while alive and time.monotonic() < deadline:
             time.sleep(0.1)
-            alive = {name: pid for name, pid in pids.items() if _running(pid)}
+            alive = {name: pid for name, pid in pids.items() if process_running(pid)}
     finally:
         process.kill_tree()
     assert not alive, f"nodes {alive} survived their launcher by 30 s; its output:\n{process.text()[-3000:]}"
 
-
-def _running(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().split(")")[-1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False

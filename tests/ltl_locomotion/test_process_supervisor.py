@@ -5,6 +5,11 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
+
+# Importlib mode puts no test folder on sys.path; the shared helpers sit beside this file.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from graph_test_processes import process_running  # noqa: E402
 
 # A launcher in miniature: one child that installs no handler (a node still importing), then wait.
 LAUNCHER = """
@@ -19,13 +24,6 @@ time.sleep(300)
 ORPHAN_LIVENESS_S = 30.0
 
 
-def _running(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().split(")")[-1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False
-
 
 def test_a_child_without_stop_handlers_dies_with_a_sigkilled_launcher():
     launcher = subprocess.Popen([sys.executable, "-c", LAUNCHER], stdout=subprocess.PIPE, text=True,
@@ -39,11 +37,11 @@ def test_a_child_without_stop_handlers_dies_with_a_sigkilled_launcher():
         launcher.kill()
         launcher.wait(timeout=60)
         deadline = time.monotonic() + ORPHAN_LIVENESS_S
-        while _running(child_pid) and time.monotonic() < deadline:
+        while process_running(child_pid) and time.monotonic() < deadline:
             time.sleep(0.05)
-        survived = _running(child_pid)
+        survived = process_running(child_pid)
     finally:
-        if child_pid is not None and _running(child_pid):
+        if child_pid is not None and process_running(child_pid):
             os.kill(child_pid, signal.SIGKILL)
         launcher.kill()
         launcher.wait(timeout=60)
