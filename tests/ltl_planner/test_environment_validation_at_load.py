@@ -117,7 +117,8 @@ def test_planner_node_with_a_bad_params_file_exits_non_zero_naming_file_and_key(
 
 def test_the_launcher_names_the_planner_that_refused_a_half_valid_world(tmp_path):
     path = _write(tmp_path, "top", _set(("terrain", "levels", 0, "height"), 0.6))
-    process = launcher(["--env", str(path), "--nodes", "planner_node,task_monitor"], private_domain_id(52))
+    # The planner alone: task_monitor loads the same world and may refuse it first (a race, seen once).
+    process = launcher(["--env", str(path), "--nodes", "planner_node"], private_domain_id(52))
     try:
         code = process.wait(timeout_s=60)
     finally:
