@@ -37,7 +37,7 @@ setup(
     version="0.1.0",
     # bench/ too: three benchmarks are console scripts, which must point into an installed package.
     packages=find_packages(
-        include=["ltl_planner*", "qp_controller*", "sim_bridge*", "ltl_locomotion*", "bench", "bench.*"]
+        include=["ltl_planner*", "qp_controller*", "sim_bridge*", "ltl_locomotion*", "ltl_share*", "bench", "bench.*"]
     ),
     data_files=[
         ("share/ament_index/resource_index/packages", [os.path.join("resource", PACKAGE_NAME)]),

@@ -1,9 +1,9 @@
-"""config/'s files by name: environments and node parameter files (the folder: package_files)."""
+"""config/'s files by name: environments and node parameter files (the folder: ltl_share.paths)."""
 
 from pathlib import Path
 
 from ltl_locomotion.exceptions import ConfigPathError
-from ltl_locomotion.package_files import PACKAGE_NAME, config_directory
+from ltl_share.paths import PACKAGE_NAME, config_directory
 
 __all__ = ["PACKAGE_NAME", "config_directory", "node_params_file", "resolve_environment"]
 

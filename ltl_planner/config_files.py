@@ -1,9 +1,9 @@
-"""The planner's YAML files by name, in config/ (the folder: ltl_locomotion.package_files)."""
+"""The planner's YAML files by name, in config/ (the folder: ltl_share.paths)."""
 
 from pathlib import Path
 
-from ltl_locomotion.package_files import config_directory
 from ltl_planner.exceptions import PlannerUsageError
+from ltl_share.paths import config_directory
 
 __all__ = ["config_directory", "resolve"]
 

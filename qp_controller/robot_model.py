@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ltl_locomotion.package_files import ROBOT_URDF_PATH
+from ltl_share.paths import ROBOT_URDF_PATH
 from qp_controller.exceptions import QpControllerError
 from qp_controller.plan import FEET, WalkingPlan
 from sim_bridge.backend import InitialState

@@ -13,7 +13,7 @@ import numpy as np
 import pybullet
 from pybullet_utils import bullet_client
 
-from ltl_locomotion.package_files import ROBOT_URDF_PATH
+from ltl_share.paths import ROBOT_URDF_PATH
 from sim_bridge.backend import InitialState, SimBackend
 from sim_bridge.contact_parameters import ContactParameters
 from sim_bridge.exceptions import BackendClosedError, RobotModelError

@@ -24,7 +24,7 @@ from pathlib import Path
 import grimp
 
 REPOSITORY = Path(__file__).resolve().parents[1]
-PACKAGES = ("ltl_planner", "qp_controller", "sim_bridge", "ltl_locomotion")
+PACKAGES = ("ltl_planner", "qp_controller", "sim_bridge", "ltl_locomotion", "ltl_share")
 ROS = ("rclpy", "ltl_locomotion_msgs", "std_msgs", "geometry_msgs", "sensor_msgs", "nav_msgs",
        "visualization_msgs", "builtin_interfaces", "rosgraph_msgs", "diagnostic_msgs", "rcl_interfaces")
 # Bottom to top: an arrow from a layer to one above it points the wrong way.

@@ -1,8 +1,8 @@
-"""Where this package's files are: config/ of the checkout, or share/ltl_locomotion/config installed.
+"""Where the product's files are: config/ of the checkout, or share/ltl_locomotion/config installed.
 
 The one lookup of config/ and of the robot's URDF. It stands on pathlib alone (and on
-ament_index_python where a ROS install has it), so the cores may import it: it is the one module
-of ltl_locomotion they may (pyproject.toml, contract ``cores``).
+ament_index_python where a ROS install has it) and imports nothing of this project, so every layer
+may import it, the pure cores included (pyproject.toml, contract ``cores``).
 """
 
 from pathlib import Path
