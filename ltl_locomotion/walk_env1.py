@@ -10,7 +10,7 @@ from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.scenario import Scenario
 from ltl_planner.environment import Environment
-from ltl_planner.environment.footholds import FootholdModel
+from ltl_planner.environment.foothold_model import FootholdModel
 from ltl_planner.planner import plan
 from ltl_planner.tasks import load_tasks
 from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotFootholds, model_paced_plan

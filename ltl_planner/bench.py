@@ -27,7 +27,8 @@ from pathlib import Path
 
 from ltl_planner.config_files import resolve
 from ltl_planner.environment import Environment
-from ltl_planner.environment.footholds import FootholdModel, check_plan
+from ltl_planner.environment.foothold_model import FootholdModel
+from ltl_planner.environment.footholds import check_plan
 from ltl_planner.exceptions import PlannerUsageError
 from ltl_planner.planner import plan
 from ltl_planner.tasks import load_tasks

@@ -15,7 +15,8 @@ import numpy as np
 from ltl_planner.automaton import proposition_polarities, translate
 from ltl_planner.config_files import resolve
 from ltl_planner.environment import Environment
-from ltl_planner.environment.footholds import Contact, FootholdModel, start_admissible
+from ltl_planner.environment.foothold_model import FootholdModel
+from ltl_planner.environment.footholds import Contact, start_admissible
 from ltl_planner.environment.region_margins import with_task_region_margins
 from ltl_planner.exceptions import PlannerUsageError, UnknownPropositionError
 from ltl_planner.plan_outcome import LEFT, RIGHT

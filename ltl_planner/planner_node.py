@@ -37,7 +37,7 @@ from ltl_locomotion.stop_signals import install_stop_handlers
 from ltl_locomotion_msgs.msg import StepBoundary
 from ltl_planner import messages
 from ltl_planner.environment.environment import Environment
-from ltl_planner.environment.footholds import DEFAULT_FOOTHOLD_MODEL, FOOTHOLD_FIELD_RULES, FootholdModel
+from ltl_planner.environment.foothold_model import DEFAULT_FOOTHOLD_MODEL, FOOTHOLD_FIELD_RULES, FootholdModel
 from ltl_planner.environment_markers import environment_markers
 from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.plan_outcome import FAILED, PLANNING, PREEMPTED, REJECTED, SUCCEEDED, PlanOutcome

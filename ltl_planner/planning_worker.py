@@ -32,7 +32,7 @@ import threading
 import time
 from dataclasses import asdict, dataclass, replace
 
-from ltl_planner.environment.footholds import foothold_model_from_mapping
+from ltl_planner.environment.foothold_model import foothold_model_from_mapping
 from ltl_planner.environment.parts import StartPose
 from ltl_planner.plan_outcome import FAILED, PREEMPTED, SUCCEEDED, PlanOutcome, with_first_foot
 

@@ -183,7 +183,8 @@ def summary(graph: Graph) -> str:
     arrows = sum(1 for n in graph.package_arrows.values() if n)
     layers = Counter(graph.modules.values())
     return "\n".join([
-        f"- package arrows: {arrows} of 12 ({sum(graph.package_arrows.values())} import statements)",
+        f"- package arrows: {arrows} of {len(PACKAGES) * (len(PACKAGES) - 1)} "
+        f"({sum(graph.package_arrows.values())} import statements)",
         "- modules per layer: " + ", ".join(f"{LAYER_TITLES[layer]} {layers[layer]}" for layer in reversed(LAYERS)),
         f"- arrows pointing the wrong way (up a layer, or from a core to ROS): {sum(wrong_way(graph).values())}",
         f"- imports inside functions: {graph.function_imports}, "

@@ -6,11 +6,12 @@ its shanks lean over the edges it steps across. This module states the robot-lev
 the planner's successor generator (both engines), the plan conversion and the controller's step
 adaptation use the same functions and numbers.
 
-API (stable; extended, never renamed):
+API (the model, its numbers and the foot positions are in foothold_model.py):
 
+    from ltl_planner.environment.foothold_model import (
+        FootholdModel, LEFT_SIDE, RIGHT_SIDE, load_foothold_model, foot_position_in_world)
     from ltl_planner.environment.footholds import (
-        FootholdModel, FootholdCheck, Contact, LEFT_SIDE, RIGHT_SIDE, load_foothold_model,
-        foot_position_in_world, foothold_admissible, lateral_separation_check, swing_path_check,
+        FootholdCheck, Contact, foothold_admissible, lateral_separation_check, swing_path_check,
         step_contacts, step_admissible, plan_contacts, plan_footholds, check_plan)
 
     model = FootholdModel()                                   # or load_foothold_model(path, key)
@@ -71,140 +72,32 @@ the shank radius and 3 cm of tracking error give 0.05 + 0.5 h (0.125 m at 0.15 m
 """
 
 import math
-from dataclasses import dataclass, fields
-from pathlib import Path
+from dataclasses import dataclass
 from typing import NamedTuple
 
-from ltl_planner.exceptions import FootholdConfigError
+from ltl_planner.environment.environment import MAX_FOOT_SLOPE
+from ltl_planner.environment.foothold_model import (
+    DEFAULT_FOOTHOLD_MODEL,
+    LEFT_SIDE,
+    RIGHT_SIDE,
+    FootholdModel,
+    side_sign,
+)
+from ltl_planner.environment.planar_distance import (
+    point_box_distance,
+    quad_bounds,
+    quad_box_distance,
+    segment_box_distance,
+)
+from ltl_planner.environment.terrain import DIRECTIONS
 
 # Heights closer than this are one level [m] (YAML heights are exact decimals).
 HEIGHT_TOLERANCE_M = 1e-6
-# Steepest ramp a foot may stand on [m/m] (Environment.MAX_FOOT_SLOPE, repeated to avoid a cycle).
-MAX_FOOT_SLOPE = 0.5
-# The lateral sign of a foot about the CoM line (+1 left, -1 right); not Footstep.msg's foot values
-# (ltl_planner.plan_outcome.LEFT / RIGHT, 0 / 1).
-LEFT_SIDE, RIGHT_SIDE = 1, -1
-SIDE_OF_FOOT = {"left_foot": LEFT_SIDE, "right_foot": RIGHT_SIDE, "left": LEFT_SIDE, "right": RIGHT_SIDE}
 RULES = ("world_edge", "obstacle", "off_level", "level_edge", "edge_distance", "crossed", "swing_obstacle",
          "leg_obstacle")
 # Bucket size of the terrain-cell index [m] (a speed-up only: every bucket lists all cells that
 # any rule can reach from a foot inside it, so the answer is that of a scan over all cells).
 _BUCKET_M = 0.25
-
-
-@dataclass(frozen=True)
-class FootholdModel:
-    """Where this biped's feet may stand (module docstring: rules and why these defaults).
-
-    Attributes:
-        step_width_m: lateral distance between the feet [m]; each foot is half of it beside the
-            contact's line point, to its own side of the contact's heading.
-        foot_radius_m: radius of the foot's contact sphere [m] (URDF).
-        level_margin_m: free level around the foot's sphere before a drop edge [m].
-        drop_margin_per_drop: foot centre to the edge of a drop, per metre of its depth [m/m]
-            (level_edge: at least foot_radius_m + level_margin_m); 0: the same distance to any drop.
-        step_down_base_m: edge distance to higher terrain at zero height difference [m].
-        step_down_per_drop: growth of that distance per metre of height difference [m/m].
-        lateral_separation_min_m: landing foot on its own side of the stance foot by at least this [m].
-        obstacle_clearance_m: foot centre and swing path to any obstacle box, for foot and shank [m].
-        leg_ahead_m: top view, how far in front of its foot (along the contact's heading) a leg
-            reaches: the knee [m].
-        leg_behind_m: top view, how far behind its foot a leg reaches: thigh and hip [m].
-        leg_clearance_m: the legs' top-view sweep to any obstacle box (rule leg_obstacle) [m].
-        step_to_rise_m: a level change at least this high is walked step-to (step_contacts) [m];
-            0.1 walks the shipped 0.15 m stairs step-to (docs/robot_and_control.md, "Legs' sweep
-            and step-to stairs"); 1.0 (above max_step_rise_m): none, every level change is one
-            robot step.
-    """
-
-    step_width_m: float = 0.2
-    foot_radius_m: float = 0.01
-    level_margin_m: float = 0.07
-    drop_margin_per_drop: float = 0.0
-    step_down_base_m: float = 0.05
-    step_down_per_drop: float = 0.5
-    lateral_separation_min_m: float = 0.08
-    obstacle_clearance_m: float = 0.12
-    leg_ahead_m: float = 0.40
-    leg_behind_m: float = 0.15
-    leg_clearance_m: float = 0.05
-    step_to_rise_m: float = 0.1
-
-    @property
-    def half_width_m(self) -> float:
-        return 0.5 * self.step_width_m
-
-    @property
-    def drop_edge_distance_m(self) -> float:
-        """Foot centre to a lower level's edge, at least (any drop depth) [m]."""
-        return self.foot_radius_m + self.level_margin_m
-
-    def drop_distance_m(self, drop_m: float) -> float:
-        """Foot centre to the edge of a drop ``drop_m`` deep (rule level_edge) [m]."""
-        return max(self.drop_edge_distance_m, self.drop_margin_per_drop * drop_m)
-
-    def edge_distance_m(self, height_difference_m: float) -> float:
-        """Foot centre to the edge of terrain ``height_difference_m`` above its level [m]."""
-        return max(self.drop_edge_distance_m, self.step_down_base_m + self.step_down_per_drop * height_difference_m)
-
-    def foot_position_in_world(self, line_point_xy, heading_rad: float, side) -> tuple:
-        return foot_position_in_world(line_point_xy, heading_rad, side, self)
-
-
-DEFAULT_FOOTHOLD_MODEL = FootholdModel()
-
-# Per field: (expected, minimum, maximum, hint) of its config value (files and ROS parameters).
-FOOTHOLD_FIELD_RULES = {
-    "step_width_m": ("a number of metres in (0, 1]", 1e-3, 1.0, "the robot's hips are 0.2 m apart"),
-    "foot_radius_m": ("a number of metres in [0, 0.2]", 0.0, 0.2, "the URDF's foot sphere is 0.01 m"),
-    "level_margin_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.07"),
-    "drop_margin_per_drop": ("a number in [0, 2] (metres per metre of drop depth)", 0.0, 2.0,
-                             "e.g. 0.4 (0.18 m from a 0.45 m drop), 0 for the same distance to any drop"),
-    "step_down_base_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.05"),
-    "step_down_per_drop": ("a number in [0, 3] (metres per metre of height difference)", 0.0, 3.0, "e.g. 0.5"),
-    "lateral_separation_min_m": ("a number of metres in [0, 0.5]", 0.0, 0.5, "e.g. 0.08"),
-    "obstacle_clearance_m": ("a number of metres in [0, 1]", 0.0, 1.0, "e.g. 0.12"),
-    "leg_ahead_m": ("a number of metres in [0, 1]", 0.0, 1.0, "the knee stands about 0.2-0.45 m ahead of the foot"),
-    "leg_behind_m": ("a number of metres in [0, 1]", 0.0, 1.0, "the hip stands up to 0.15-0.3 m behind a landing foot"),
-    "leg_clearance_m": ("a number of metres in [0, 1]", 0.0, 1.0, "e.g. 0.05 (shank radius 0.02 + tracking)"),
-    "step_to_rise_m": ("a number of metres in [0, 1]", 0.0, 1.0, "0.1 walks the 0.15 m stairs step-to, 1.0 none"),
-}
-
-
-def foothold_model_from_mapping(mapping, path="<mapping>", key: str = "footholds") -> FootholdModel:
-    """FootholdModel from a mapping of its field names; missing fields keep the dataclass defaults.
-
-    Raises:
-        FootholdConfigError: not a mapping, an unknown key, or a value of the wrong type or range
-            (file, key, expected, value, fix).
-    """
-    names = [f.name for f in fields(FootholdModel)]
-    if mapping is None:
-        mapping = {}
-    if not isinstance(mapping, dict):
-        raise FootholdConfigError(path, key, f"a mapping of {', '.join(names)}", mapping,
-                                  "write the section as 'footholds: {step_width_m: 0.2, ...}'")
-    values = {}
-    for name, value in mapping.items():
-        if name not in names:
-            raise FootholdConfigError(path, f"{key}.{name}", f"one of {', '.join(names)}", name,
-                                      "remove or rename the key (see ltl_planner/environment/footholds.py)")
-        expected, lo, hi, hint = FOOTHOLD_FIELD_RULES[name]
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= float(value) <= hi:
-            raise FootholdConfigError(path, f"{key}.{name}", expected, value, f"set a number: {hint}")
-        values[name] = float(value)
-    return FootholdModel(**values)
-
-
-def load_foothold_model(path, key: str = "footholds") -> FootholdModel:
-    """FootholdModel from the ``key`` section of the YAML file ``path`` (absent section: defaults)."""
-    from ltl_planner.yaml_reader import load_yaml_mapping  # noqa: PLC0415 (yaml_reader imports exceptions only)
-
-    data = load_yaml_mapping(Path(path), FootholdConfigError)
-    section = data
-    for part in key.split("."):
-        section = section.get(part) if isinstance(section, dict) else None
-    return foothold_model_from_mapping(section, path, key)
 
 
 @dataclass(frozen=True)
@@ -238,27 +131,6 @@ class Contact(NamedTuple):
     heading: float
 
 
-def _side(side) -> int:
-    if isinstance(side, str):
-        if side not in SIDE_OF_FOOT:
-            raise ValueError(f"unknown foot side {side!r}; expected one of {', '.join(SIDE_OF_FOOT)} or +1/-1")
-        return SIDE_OF_FOOT[side]
-    if side not in (LEFT_SIDE, RIGHT_SIDE):
-        raise ValueError(f"unknown foot side {side!r}; expected +1 (left) or -1 (right)")
-    return int(side)
-
-
-def foot_position_in_world(line_point_xy, heading_rad: float, side,
-                           model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> tuple:
-    """Foot (x, y) [m] half the step width to ``side`` (LEFT_SIDE +1 / RIGHT_SIDE -1) of the line point, across
-    ``heading_rad``."""
-    s = _side(side)
-    half = model.half_width_m
-    x, y = float(line_point_xy[0]), float(line_point_xy[1])
-    # The C core (_astar_core.c, foot_xy) repeats these operations in this order.
-    return (x - s * half * math.sin(heading_rad), y + s * half * math.cos(heading_rad))
-
-
 # --- terrain cells ---------------------------------------------------------------------------------
 class FootholdMap:
     """The environment cut into cells of one surface each, indexed by bucket, for the terrain rules.
@@ -279,8 +151,6 @@ class FootholdMap:
             index = -1 if ramp is None else next(i for i, r in enumerate(self.ramps) if r is ramp)
             self.pieces.append((x0, y0, x1, y1, 0.0 if ramp is not None else height, index))
         self.ramp_rows = []  # start x, start y, ux, uy, start height, end height, length
-        from ltl_planner.environment.terrain import DIRECTIONS  # noqa: PLC0415 (terrain imports geometry only)
-
         for ramp in self.ramps:
             (ux, uy), _ = DIRECTIONS[ramp.direction]
             self.ramp_rows.append((ramp.start_xy[0], ramp.start_xy[1], ux, uy, ramp.start_height_m,
@@ -379,20 +249,6 @@ def foothold_map(env, model: FootholdModel) -> FootholdMap:
     return found
 
 
-def _point_box_distance(x: float, y: float, x0: float, y0: float, x1: float, y1: float) -> float:
-    dx = x0 - x
-    if x - x1 > dx:
-        dx = x - x1
-    if dx < 0.0:
-        dx = 0.0
-    dy = y0 - y
-    if y - y1 > dy:
-        dy = y - y1
-    if dy < 0.0:
-        dy = 0.0
-    return math.sqrt(dx * dx + dy * dy)
-
-
 def _fail(rule: str, distance_m: float, required_m: float, text: str) -> FootholdCheck:
     return FootholdCheck(False, rule, distance_m, required_m, text)
 
@@ -419,7 +275,7 @@ def _foothold_violation(fm: FootholdMap, x: float, y: float, level_height_m: flo
     for k, (ox0, oy0, ox1, oy1) in enumerate(fm.obstacles):
         if x < ox0 - clearance or x > ox1 + clearance or y < oy0 - clearance or y > oy1 + clearance:
             continue  # farther than the clearance along one axis
-        d = _point_box_distance(x, y, ox0, oy0, ox1, oy1)
+        d = point_box_distance(x, y, ox0, oy0, ox1, oy1)
         if d < clearance:
             return ("obstacle", d, clearance, k)
     height, ramp = fm.surface_at(x, y)
@@ -439,7 +295,7 @@ def _foothold_violation(fm: FootholdMap, x: float, y: float, level_height_m: flo
         cx0, cy0, cx1, cy1, ch, cramp = cells[k]
         if ramp >= 0 and cramp == ramp:
             continue  # one continuous surface
-        d = _point_box_distance(x, y, cx0, cy0, cx1, cy1)
+        d = point_box_distance(x, y, cx0, cy0, cx1, cy1)
         if cramp >= 0:
             nx = cx0 if x < cx0 else (cx1 if x > cx1 else x)
             ny = cy0 if y < cy0 else (cy1 if y > cy1 else y)
@@ -502,7 +358,7 @@ def foothold_admissible(env, foothold_in_world_xy, level_height_m: float,
 def lateral_separation_check(stance_in_world_xy, landing_in_world_xy, landing_heading_rad: float, landing_side,
                              model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
     """Rule crossed: in the landing heading's frame the landing foot is on its own side of the stance foot."""
-    s = _side(landing_side)
+    s = side_sign(landing_side)
     dx = float(landing_in_world_xy[0]) - float(stance_in_world_xy[0])
     dy = float(landing_in_world_xy[1]) - float(stance_in_world_xy[1])
     lateral = s * (math.cos(landing_heading_rad) * dy - math.sin(landing_heading_rad) * dx)
@@ -515,53 +371,6 @@ def lateral_separation_check(stance_in_world_xy, landing_in_world_xy, landing_he
                      f"frame; the rule crossed needs >= {model.lateral_separation_min_m:.3f} m: "
                      "turn less on this step or make it shorter")
     return OK
-
-
-def _segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1) -> bool:
-    # Liang-Barsky clip of the segment a + t (b - a), t in [0, 1], against the closed box.
-    t_lo, t_hi = 0.0, 1.0
-    for origin, direction, lo, hi in ((ax, bx - ax, x0, x1), (ay, by - ay, y0, y1)):
-        if direction == 0.0:
-            if origin < lo or origin > hi:
-                return False
-            continue
-        ta, tb = (lo - origin) / direction, (hi - origin) / direction
-        if ta > tb:
-            ta, tb = tb, ta
-        if ta > t_lo:
-            t_lo = ta
-        if tb < t_hi:
-            t_hi = tb
-        if t_lo > t_hi:
-            return False
-    return True
-
-
-def _point_segment_distance(px, py, ax, ay, bx, by) -> float:
-    dx, dy = bx - ax, by - ay
-    length2 = dx * dx + dy * dy
-    t = 0.0
-    if length2 > 0.0:
-        t = ((px - ax) * dx + (py - ay) * dy) / length2
-        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
-    ex, ey = ax + t * dx - px, ay + t * dy - py
-    return math.sqrt(ex * ex + ey * ey)
-
-
-def segment_box_distance(ax, ay, bx, by, x0, y0, x1, y1) -> float:
-    """Distance [m] from segment a-b to a closed axis box (0 when they meet): for disjoint convex
-    sets in the plane the minimum is reached at a vertex of one of them."""
-    if _segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1):
-        return 0.0
-    d = _point_box_distance(ax, ay, x0, y0, x1, y1)
-    e = _point_box_distance(bx, by, x0, y0, x1, y1)
-    if e < d:
-        d = e
-    for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1)):
-        e = _point_segment_distance(cx, cy, ax, ay, bx, by)
-        if e < d:
-            d = e
-    return d
 
 
 def swing_path_check(env, start_in_world_xy, end_in_world_xy,
@@ -589,46 +398,6 @@ def _leg_sweep(fx0, fy0, sn0, cs0, fx1, fy1, sn1, cs1, ahead, behind) -> tuple:
             fx1 + ahead * cs1, fy1 + ahead * sn1, fx1 - behind * cs1, fy1 - behind * sn1)
 
 
-def _quad_bounds(q) -> tuple:
-    lo_x = hi_x = q[0]
-    lo_y = hi_y = q[1]
-    for k in (2, 4, 6):
-        if q[k] < lo_x:
-            lo_x = q[k]
-        if q[k] > hi_x:
-            hi_x = q[k]
-        if q[k + 1] < lo_y:
-            lo_y = q[k + 1]
-        if q[k + 1] > hi_y:
-            hi_y = q[k + 1]
-    return lo_x, lo_y, hi_x, hi_y
-
-
-def _point_in_quad(px, py, q) -> bool:
-    # Even-odd crossing test over the edges (v3 v0), (v0 v1), (v1 v2), (v2 v3).
-    inside = False
-    jx, jy = q[6], q[7]
-    for k in (0, 2, 4, 6):
-        ix, iy = q[k], q[k + 1]
-        if (iy > py) != (jy > py) and px < (jx - ix) * (py - iy) / (jy - iy) + ix:
-            inside = not inside
-        jx, jy = ix, iy
-    return inside
-
-
-def quad_box_distance(q, x0, y0, x1, y1) -> float:
-    """Distance [m] from the quadrilateral ``q`` (x0 y0 .. x3 y3, a leg sweep) to a closed axis box
-    (0 when they meet): its four edges, or 0 when the box lies inside it."""
-    if _point_in_quad(x0, y0, q):
-        return 0.0
-    d = segment_box_distance(q[6], q[7], q[0], q[1], x0, y0, x1, y1)
-    for k in (0, 2, 4):
-        e = segment_box_distance(q[k], q[k + 1], q[k + 2], q[k + 3], x0, y0, x1, y1)
-        if e < d:
-            d = e
-    return d
-
-
 def leg_sweep_check(env, lift_off: Contact, touchdown: Contact, side,
                     model: FootholdModel = DEFAULT_FOOTHOLD_MODEL) -> FootholdCheck:
     """Rule leg_obstacle: the top-view sweep of the ``side`` leg swinging from its foot at robot
@@ -637,7 +406,7 @@ def leg_sweep_check(env, lift_off: Contact, touchdown: Contact, side,
     every obstacle box. During a turn this is not the straight foot path: the knee in front of
     the foot swings with the heading."""
     fm = foothold_map(env, model)
-    s = _side(side)
+    s = side_sign(side)
     half = model.half_width_m
     a, b = Contact(*lift_off), Contact(*touchdown)
     fa, fb = _foot(a, s, half), _foot(b, s, half)
@@ -709,7 +478,6 @@ def previous_contact(before: Contact, from_contact: Contact, model: FootholdMode
 
 def _foot(c: Contact, side: int, half: float) -> tuple:
     return (c.x - side * half * math.sin(c.heading), c.y + side * half * math.cos(c.heading))
-
 
 
 def step_admissible(env, previous: Contact, from_contact: Contact, to_contact: Contact,
@@ -812,7 +580,7 @@ def step_ok(fm: FootholdMap, previous: Contact, a: Contact, b: Contact) -> bool:
             p, q = feet[i - 2], feet[i]
             for k in (0, 2):
                 quad = _leg_sweep(p[k], p[k + 1], p[4], p[5], q[k], q[k + 1], q[4], q[5], ahead, behind)
-                lo_x, lo_y, hi_x, hi_y = _quad_bounds(quad)
+                lo_x, lo_y, hi_x, hi_y = quad_bounds(quad)
                 for ox0, oy0, ox1, oy1 in fm.obstacles:
                     if hi_x < ox0 - leg or lo_x > ox1 + leg or hi_y < oy0 - leg or lo_y > oy1 + leg:
                         continue  # farther than the clearance along one axis

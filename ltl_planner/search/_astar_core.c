@@ -700,7 +700,7 @@ static void leg_sweep(double fx0, double fy0, double sn0, double cs0, double fx1
     q[7] = fy1 - behind * sn1;
 }
 
-/* footholds._point_in_quad */
+/* planar_distance.point_in_quad */
 static int point_in_quad(double px, double py, const double q[8]) {
     int inside = 0;
     double jx = q[6], jy = q[7];
@@ -713,7 +713,7 @@ static int point_in_quad(double px, double py, const double q[8]) {
     return inside;
 }
 
-/* footholds.quad_box_distance */
+/* planar_distance.quad_box_distance */
 static double quad_box_distance(const double q[8], double x0, double y0, double x1, double y1) {
     if (point_in_quad(x0, y0, q)) return 0.0;
     double d = segment_box_distance(q[6], q[7], q[0], q[1], x0, y0, x1, y1);

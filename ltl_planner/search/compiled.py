@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from ltl_planner.environment import footholds
 from ltl_planner.environment.environment import MAX_FOOT_SLOPE
 from ltl_planner.environment.terrain import DIRECTIONS
 from ltl_planner.exceptions import PlannerUsageError
@@ -125,8 +126,6 @@ def _terrain_arrays(env) -> dict:
 
 def _foothold_arrays(foothold_map) -> dict:
     """The FootholdMap (footholds.py) of the search, for the C port of footholds.step_ok; disabled when None."""
-    from ltl_planner.environment import footholds  # noqa: PLC0415 (constants only)
-
     fm = foothold_map
     if fm is None:
         empty_d, empty_q = np.zeros(0, dtype=float), np.zeros(1, dtype=np.int64)
@@ -154,7 +153,7 @@ def _foothold_arrays(foothold_map) -> dict:
         "foothold_lateral_min": float(model.lateral_separation_min_m),
         "foothold_clearance": float(model.obstacle_clearance_m), "foothold_bucket": float(footholds._BUCKET_M),
         "foothold_tolerance": float(footholds.HEIGHT_TOLERANCE_M),
-        "foothold_max_slope": float(footholds.MAX_FOOT_SLOPE),
+        "foothold_max_slope": float(MAX_FOOT_SLOPE),
         "foothold_nx": float(fm.nx), "foothold_ny": float(fm.ny),
         "foothold_leg_ahead": float(model.leg_ahead_m), "foothold_leg_behind": float(model.leg_behind_m),
         "foothold_leg_clearance": float(model.leg_clearance_m), "foothold_step_to_rise": float(model.step_to_rise_m),
@@ -164,12 +163,10 @@ def _foothold_arrays(foothold_map) -> dict:
 
 def probe_steps(env, model, rows) -> list:
     """C step_ok (footholds.step_ok's port) of rows [(previous Contact or None, a, b)]; for tests."""
-    from ltl_planner.environment.footholds import foothold_map  # noqa: PLC0415
-
     flat = []
     for previous, a, b in rows:
         flat.extend([0.0 if previous is None else 1.0, *(a if previous is None else previous), *a, *b])
-    problem = {**_terrain_arrays(env), **_foothold_arrays(foothold_map(env, model))}
+    problem = {**_terrain_arrays(env), **_foothold_arrays(footholds.foothold_map(env, model))}
     return load_core().probe_steps(problem, np.array(flat, dtype=float))
 
 

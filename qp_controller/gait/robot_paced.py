@@ -17,10 +17,9 @@ from functools import cached_property
 
 import numpy as np
 
+from ltl_planner.environment.foothold_model import FootholdModel, foot_position_in_world
 from ltl_planner.environment.footholds import (
-    FootholdModel,
     changes_level,
-    foot_position_in_world,
     foothold_admissible,
     lateral_separation_check,
     plan_contacts,

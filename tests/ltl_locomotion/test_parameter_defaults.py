@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from ltl_planner import planner_node, task_monitor_node
-from ltl_planner.environment.footholds import DEFAULT_FOOTHOLD_MODEL
+from ltl_planner.environment.foothold_model import DEFAULT_FOOTHOLD_MODEL
 from qp_controller import controller_node
 from sim_bridge import sim_node
 

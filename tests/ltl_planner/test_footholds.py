@@ -9,24 +9,26 @@ from pathlib import Path
 import pytest
 
 from ltl_planner.environment import Environment
-from ltl_planner.environment.footholds import (
+from ltl_planner.environment.foothold_model import (
     LEFT_SIDE,
     RIGHT_SIDE,
-    Contact,
     FootholdModel,
-    check_plan,
     foot_position_in_world,
-    foothold_admissible,
     foothold_model_from_mapping,
-    lateral_separation_check,
     load_foothold_model,
+)
+from ltl_planner.environment.footholds import (
+    Contact,
+    check_plan,
+    foothold_admissible,
+    lateral_separation_check,
     plan_contacts,
     plan_footholds,
-    segment_box_distance,
     step_admissible,
     step_contacts,
     swing_path_check,
 )
+from ltl_planner.environment.planar_distance import segment_box_distance
 from ltl_planner.exceptions import FootholdConfigError
 from ltl_planner.planner import plan
 from ltl_planner.search.compiled import core_available

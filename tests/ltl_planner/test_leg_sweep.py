@@ -8,21 +8,18 @@ import numpy as np
 import pytest
 
 from ltl_planner.environment import Environment
+from ltl_planner.environment.foothold_model import LEFT_SIDE, RIGHT_SIDE, FootholdModel, foot_position_in_world
 from ltl_planner.environment.footholds import (
-    LEFT_SIDE,
-    RIGHT_SIDE,
     Contact,
-    FootholdModel,
-    foot_position_in_world,
     foothold_map,
     leg_sweep_check,
     plan_contacts,
     previous_contact,
-    quad_box_distance,
     step_admissible,
     step_contacts,
     step_ok,
 )
+from ltl_planner.environment.planar_distance import quad_box_distance
 from ltl_planner.planner import plan
 from ltl_planner.search.compiled import core_available, probe_steps
 from ltl_planner.tasks import load_tasks

@@ -5,7 +5,7 @@ import pytest
 
 from ltl_planner.automaton import proposition_polarities
 from ltl_planner.environment.environment import Environment
-from ltl_planner.environment.footholds import FootholdModel
+from ltl_planner.environment.foothold_model import FootholdModel
 from ltl_planner.environment.geometry import AxisBox, Polygon
 from ltl_planner.environment.region_margins import offset_region_shape, with_task_region_margins
 from ltl_planner.planner import ROBOT_REGION_MARGIN_M, plan

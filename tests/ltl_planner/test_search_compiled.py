@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from ltl_planner.environment import Environment
-from ltl_planner.environment.footholds import Contact, FootholdModel, check_plan, foothold_map, step_admissible, step_ok
+from ltl_planner.environment.foothold_model import FootholdModel
+from ltl_planner.environment.footholds import Contact, check_plan, foothold_map, step_admissible, step_ok
 from ltl_planner.exceptions import KeyframeRuleError, PlannerUsageError
 from ltl_planner.planner import plan
 from ltl_planner.search.compiled import probe_steps, probe_terrain

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from ltl_planner.environment.environment import Environment
-from ltl_planner.environment.footholds import FootholdModel, plan_contacts, plan_footholds
+from ltl_planner.environment.foothold_model import FootholdModel
+from ltl_planner.environment.footholds import plan_contacts, plan_footholds
 from qp_controller.gait.robot_paced import GUARD_LEVEL_MARGIN_M, RobotFootholds, model_paced_plan
 
 WORLD = Path(__file__).resolve().parents[2] / "config" / "environments" / "test_small.yaml"

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from ltl_planner.environment import Environment
-from ltl_planner.environment.footholds import FootholdModel, plan_contacts
+from ltl_planner.environment.foothold_model import FootholdModel
+from ltl_planner.environment.footholds import plan_contacts
 from qp_controller.gait.robot_paced import STEP_TO_STEP_S, RobotFootholds, model_paced_plan
 
 STAIRS = """

@@ -6,7 +6,7 @@ import pytest
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.walk import build_scenario
 from ltl_planner.environment import Environment
-from ltl_planner.environment.footholds import FootholdModel
+from ltl_planner.environment.foothold_model import FootholdModel
 from ltl_planner.planner import plan
 from ltl_planner.tasks import load_tasks
 from qp_controller.controller_config import FOOT_RADIUS_M, ControllerConfig
