@@ -22,11 +22,11 @@ def point_box_distance(x: float, y: float, x0: float, y0: float, x1: float, y1: 
     return math.sqrt(dx * dx + dy * dy)
 
 
-def segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1) -> bool:
-    # Liang-Barsky clip of the segment a + t (b - a), t in [0, 1], against the closed box.
-    t_lo, t_hi = 0.0, 1.0
-    for origin, direction, lo, hi in ((ax, bx - ax, x0, x1), (ay, by - ay, y0, y1)):
-        if direction == 0.0:
+def _slab_test(ox, oy, dx, dy, t_lo, t_hi, x0, y0, x1, y1, parallel_max) -> bool:
+    # Liang-Barsky clip: some t in [t_lo, t_hi] puts (ox, oy) + t (dx, dy) in the closed box; a
+    # direction component with |d| <= parallel_max is parallel to that slab.
+    for origin, direction, lo, hi in ((ox, dx, x0, x1), (oy, dy, y0, y1)):
+        if abs(direction) <= parallel_max:
             if origin < lo or origin > hi:
                 return False
             continue
@@ -40,6 +40,16 @@ def segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1) -> bool:
         if t_lo > t_hi:
             return False
     return True
+
+
+def segment_hits_box(ax, ay, bx, by, x0, y0, x1, y1) -> bool:
+    """The segment a-b meets the closed axis box (the C core's segment_hits_box)."""
+    return _slab_test(ax, ay, bx - ax, by - ay, 0.0, 1.0, x0, y0, x1, y1, 0.0)
+
+
+def ray_hits_box(x, y, c, s, x0, y0, x1, y1) -> bool:
+    """The ray (x, y) + t (c, s), t >= 0, meets the closed axis box (components below 1e-15: parallel)."""
+    return _slab_test(x, y, c, s, 0.0, math.inf, x0, y0, x1, y1, 1e-15)
 
 
 def point_segment_distance(px, py, ax, ay, bx, by) -> float:

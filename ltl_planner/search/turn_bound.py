@@ -23,6 +23,8 @@ empty letter itself triggers, T_q is almost everywhere and the bound is 0.
 import itertools
 import math
 
+from ltl_planner.environment.planar_distance import ray_hits_box
+
 
 class TurnBound:
     """Per automaton state, the boxes covering T_q, and the per-radian turning cost."""
@@ -131,7 +133,7 @@ class TurnBound:
         for x0, y0, x1, y1 in boxes:
             if x0 <= x <= x1 and y0 <= y <= y1:
                 return 0.0
-            if _ray_hits_box(x, y, c, s, x0, y0, x1, y1):
+            if ray_hits_box(x, y, c, s, x0, y0, x1, y1):
                 return 0.0
             # The ray misses the convex box: the closest direction into it is a corner's.
             for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1)):
@@ -140,23 +142,6 @@ class TurnBound:
                 if angle < best:
                     best = angle
         return self.cost_per_rad * best
-
-
-def _ray_hits_box(x, y, c, s, x0, y0, x1, y1) -> bool:
-    """Slab test: the ray (x, y) + t (c, s), t >= 0, meets the closed box."""
-    t_lo, t_hi = 0.0, math.inf
-    for origin, direction, lo, hi in ((x, c, x0, x1), (y, s, y0, y1)):
-        if abs(direction) < 1e-15:
-            if origin < lo or origin > hi:
-                return False
-            continue
-        ta, tb = (lo - origin) / direction, (hi - origin) / direction
-        if ta > tb:
-            ta, tb = tb, ta
-        t_lo, t_hi = max(t_lo, ta), min(t_hi, tb)
-        if t_lo > t_hi:
-            return False
-    return True
 
 
 def _arc(x, y, box):
