@@ -9,6 +9,7 @@ import math
 
 
 def point_box_distance(x: float, y: float, x0: float, y0: float, x1: float, y1: float) -> float:
+    """Distance [m] from (x, y) to the closed axis box [x0, x1] x [y0, y1] (0 inside)."""
     dx = x0 - x
     if x - x1 > dx:
         dx = x - x1
@@ -53,6 +54,7 @@ def ray_hits_box(x, y, c, s, x0, y0, x1, y1) -> bool:
 
 
 def point_segment_distance(px, py, ax, ay, bx, by) -> float:
+    """Distance [m] from (px, py) to the segment a-b (a point when a = b)."""
     dx, dy = bx - ax, by - ay
     length2 = dx * dx + dy * dy
     t = 0.0
@@ -80,6 +82,7 @@ def segment_box_distance(ax, ay, bx, by, x0, y0, x1, y1) -> float:
 
 
 def quad_bounds(q) -> tuple:
+    """(min x, min y, max x, max y) [m] of the quadrilateral ``q`` (x0 y0 .. x3 y3)."""
     lo_x = hi_x = q[0]
     lo_y = hi_y = q[1]
     for k in (2, 4, 6):
@@ -95,6 +98,7 @@ def quad_bounds(q) -> tuple:
 
 
 def point_in_quad(px, py, q) -> bool:
+    """(px, py) inside the quadrilateral ``q`` (x0 y0 .. x3 y3; boundary points may go either way)."""
     # Even-odd crossing test over the edges (v3 v0), (v0 v1), (v1 v2), (v2 v3).
     inside = False
     jx, jy = q[6], q[7]
