@@ -20,7 +20,7 @@ import pytest
 REPOSITORY = Path(__file__).resolve().parents[2]
 BIN = Path(sys.prefix) / "bin"
 # Package and interface names README also writes in code, not commands.
-NOT_COMMANDS = {"ltl_locomotion", "ltl_locomotion_msgs", "ltl_planner"}
+NOT_COMMANDS = {"ltl_locomotion", "ltl_locomotion_msgs", "ltl_planner", "ltl_share"}
 # A command's --help imports rclpy, pinocchio or pybullet: seconds on a busy machine, never minutes.
 HELP_TIMEOUT_S = 120
 
