@@ -3,9 +3,9 @@
 from pathlib import Path
 
 from ltl_locomotion.exceptions import ConfigPathError
-from ltl_share.paths import PACKAGE_NAME, config_directory
+from ltl_share.paths import config_directory
 
-__all__ = ["PACKAGE_NAME", "config_directory", "node_params_file", "resolve_environment"]
+__all__ = ["node_params_file", "resolve_environment"]
 
 
 def resolve_environment(name_or_path: str) -> Path:

@@ -22,9 +22,9 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from ltl_locomotion.config_paths import config_directory
 from ltl_locomotion.scenario import Scenario
 from ltl_planner.tasks import load_tasks
+from ltl_share.paths import config_directory
 from qp_controller.lip_plan import lip_walking_plan
 from qp_controller.robot_model import load_robot_model, standing_posture
 from qp_controller.step_report import StepEvidence, StepReport, TerrainGeometry, swing_foot_of_phase

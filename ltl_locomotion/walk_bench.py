@@ -27,11 +27,11 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from ltl_locomotion.config_paths import config_directory
 from ltl_locomotion.exceptions import LtlLocomotionError
 from ltl_locomotion.report import evidence_summary, read_run, step_evidence, summarise
 from ltl_locomotion.ros_domain import lease_free_domain
 from ltl_planner.tasks import load_tasks
+from ltl_share.paths import config_directory
 
 DEFAULT_TASKS = ("env1:phi1", "env1:phi2", "env2:phi1", "env3:phi1")
 OUTCOME_PREFIX = "ltl_launch: "

@@ -5,7 +5,7 @@ from pathlib import Path
 from ltl_planner.exceptions import PlannerUsageError
 from ltl_share.paths import config_directory
 
-__all__ = ["config_directory", "resolve"]
+__all__ = ["resolve"]
 
 
 def resolve(name_or_path, folder: str) -> Path:

@@ -29,7 +29,7 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
 
 from ltl_locomotion import graph_contract as graph
-from ltl_locomotion.config_paths import config_directory, resolve_environment
+from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import ConfigPathError, LtlLocomotionError, ParameterConfigError
 from ltl_locomotion.node_help import exit_if_help_requested
 from ltl_locomotion.parameters_node import declare, declare_default, params_files
@@ -42,6 +42,7 @@ from ltl_planner.environment_markers import environment_markers
 from ltl_planner.exceptions import LtlPlannerError
 from ltl_planner.plan_outcome import FAILED, PLANNING, PREEMPTED, REJECTED, SUCCEEDED, PlanOutcome
 from ltl_planner.planning_worker import PlanningJob, PlanningWorker, ReplanStart, WorkerConfig
+from ltl_share.paths import config_directory
 from qp_controller.gait.conversion import start_contact_xy
 
 TIMEOUT_CHECK_PERIOD_S = 0.1
