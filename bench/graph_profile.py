@@ -189,7 +189,10 @@ class TickPath:
         dds_to_recorder_ms: per topic, source timestamp to the recorder's receive time.
         mean_parts_ms: the means of sim_publish, sim_to_controller, controller_tick and
             controller_to_sim, which add up to wall_per_tick_mean_ms (the path has no gap).
-        ticks: ticks in the window.
+        ticks: answered ticks in the window with a controller diagnostics message (every
+            ``diagnostics_stride``-th tick), the sample the medians are taken over.
+        simulated_ticks: ticks simulated from the window's first to its last, what the per-tick
+            CPU figures divide by (``ticks`` when diagnostics come every tick).
         state_topics: the topics sim_node published on every tick.
         start_wall_s / end_wall_s: wall time of the window's first and last tick [s since epoch].
     """
@@ -204,6 +207,7 @@ class TickPath:
     dds_to_recorder_ms: dict
     mean_parts_ms: dict
     ticks: int
+    simulated_ticks: int
     start_wall_s: float
     end_wall_s: float
     state_topics: tuple = ()
@@ -271,6 +275,7 @@ def tick_path(bag: str, skip_s: float = 1.0) -> TickPath:
                             for topic in (*state_topics, COMMAND_TOPIC)},
         mean_parts_ms={name: statistics.fmean(values) for name, values in parts.items()},
         ticks=len(window),
+        simulated_ticks=max(window[-1] - window[0], 1),
         start_wall_s=first_state(window[0]) / 1e9,
         end_wall_s=first_state(window[-1]) / 1e9,
         state_topics=state_topics,
@@ -301,7 +306,7 @@ def process_costs(sampler: Sampler, path: TickPath) -> list[ProcessCost]:
         if pair is None:
             continue
         first, last = pair
-        ticks = path.ticks * (last.wall_s - first.wall_s) / max(path.end_wall_s - path.start_wall_s, 1e-9)
+        ticks = path.simulated_ticks * (last.wall_s - first.wall_s) / max(path.end_wall_s - path.start_wall_s, 1e-9)
         ticks = max(ticks, 1.0)
         costs.append(ProcessCost(role, (last.user_s - first.user_s) * 1e3 / ticks,
                                  (last.system_s - first.system_s) * 1e3 / ticks,
