@@ -165,19 +165,22 @@ class ObservationEncoder:
         return self.standard_messages(self.encode_state(observation, stamp_ns, efforts_nm))
 
 
-def _observation(tick_ns: int, names, positions, velocities, pose, twist, com_point, forces_by_foot) -> Observation:
-    """The Observation of a tick's fields (geometry_msgs Pose, Twist, Point, Vector3 by foot)."""
-    orientation_xyzw = (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w)
+def observation_of_fields(tick_ns: int, names, positions, velocities, position, orientation_xyzw, linear_in_base,
+                          angular_in_base, com_position, forces_by_foot) -> Observation:
+    """The Observation of a tick's fields, as floats: the stamp [ns], joint names, positions [rad] and
+    velocities [rad/s], base position in world [m], orientation (x, y, z, w), twist in base
+    [m/s, rad/s], CoM in world [m] and each CONTACT_FEET foot's force in world [N] (``forces_by_foot``).
+    The one arithmetic of every decoder (the messages here, the bytes of sim_bridge.sim_state_wire)."""
+    orientation_xyzw = tuple(orientation_xyzw)
     world_R_base = rotation_from_quaternion(*orientation_xyzw)
     world_T_base = np.eye(4)
     world_T_base[:3, :3] = world_R_base
-    world_T_base[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
-    linear_in_world = world_R_base @ np.array([twist.linear.x, twist.linear.y, twist.linear.z])
-    angular_in_world = world_R_base @ np.array([twist.angular.x, twist.angular.y, twist.angular.z])
+    world_T_base[:3, 3] = position
+    linear_in_world = world_R_base @ np.array(linear_in_base)
+    angular_in_world = world_R_base @ np.array(angular_in_base)
     foot_contacts = {}
     for foot in CONTACT_FEET:
-        vector = forces_by_foot[foot]
-        force = np.array([vector.x, vector.y, vector.z])
+        force = np.array(forces_by_foot[foot])
         foot_contacts[foot] = FootContact(
             in_contact=bool(force[2] > CONTACT_FORCE_THRESHOLD_N), force_in_world=force,
             position_in_world=np.full(3, np.nan),
@@ -188,9 +191,23 @@ def _observation(tick_ns: int, names, positions, velocities, pose, twist, com_po
         base=BaseState(world_T_base, linear_in_world, angular_in_world, orientation_xyzw),
         joint_positions_rad=dict(zip(names, positions)),
         joint_velocities_rad_s=dict(zip(names, velocities)),
-        com_position_in_world=np.array([com_point.x, com_point.y, com_point.z], dtype=float),
+        com_position_in_world=np.array(com_position, dtype=float),
         com_velocity_in_world=np.full(3, np.nan),
         foot_contacts=foot_contacts,
+    )
+
+
+def _xyz(vector) -> tuple:
+    return vector.x, vector.y, vector.z
+
+
+def _observation(tick_ns: int, names, positions, velocities, pose, twist, com_point, forces_by_foot) -> Observation:
+    """The Observation of a tick's messages' fields (geometry_msgs Pose, Twist, Point, Vector3 by foot)."""
+    orientation = pose.orientation
+    return observation_of_fields(
+        tick_ns, names, positions, velocities, _xyz(pose.position),
+        (orientation.x, orientation.y, orientation.z, orientation.w), _xyz(twist.linear), _xyz(twist.angular),
+        _xyz(com_point), {foot: _xyz(vector) for foot, vector in forces_by_foot.items()},
     )
 
 
