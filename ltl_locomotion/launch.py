@@ -2,6 +2,7 @@
 
     ltl_launch --env env1 [--task F] [--record PATH.mcap] [--gui] [--until-done] [--timeout SIM_S] [--foxglove]
                [--domain-id N] [--real-time | --no-real-time] [--gait robot_paced|as_planned]
+               [--actuation-delay-ticks 0|1]
 
 Each node runs as ``python -m <module> --ros-args -r __node:=NAME -p use_sim_time:=true
 --params-file config/params/NAME.yaml [-p ...]``, so the same command line starts it alone.
@@ -16,6 +17,8 @@ and /clock as if they were one graph.
 
 ``--gait`` sets the ``gait`` parameter of sim_node and controller_node together (the two must
 agree, docs/graph.md); a ``--param NODE.gait:=...`` after it still overrides one node's.
+``--actuation-delay-ticks`` likewise sets ``actuation_delay_ticks`` of both: the delay sim_node
+applies and the one controller_node compensates (ltl_locomotion.lockstep).
 """
 
 import argparse
@@ -45,7 +48,7 @@ NODE_MODULES = {
     "sim_node": "sim_bridge.sim_node",
     "controller_node": "qp_controller.controller_node",
 }
-# The nodes whose gait must agree (--gait sets both).
+# The nodes whose gait and actuation delay must agree (--gait and --actuation-delay-ticks set both).
 GAIT_NODES = ("sim_node", "controller_node")
 RECORDER_MODULE = "ltl_locomotion.bag.record"
 FOXGLOVE_MODULE = "ltl_locomotion.bag.foxglove_bridge"
@@ -107,9 +110,10 @@ def build_graph(options: argparse.Namespace, domain_id: int = 0) -> list:
                      "real_time": bool(options.gui if options.real_time is None else options.real_time)},
         "controller_node": {"environment": str(environment_path)},
     }
-    if options.gait is not None:
-        for node_name in GAIT_NODES:
-            per_node_parameters[node_name]["gait"] = options.gait
+    for name, value in (("gait", options.gait), ("actuation_delay_ticks", options.actuation_delay_ticks)):
+        if value is not None:
+            for node_name in GAIT_NODES:
+                per_node_parameters[node_name][name] = value
     for override in options.param:
         node_name, _, assignment = override.partition(".")
         name, separator, value = assignment.partition(":=")
@@ -191,6 +195,9 @@ def parse_arguments(argv: list | None) -> argparse.Namespace:
     parser.add_argument("--foxglove", action="store_true", help="serve the graph on ws://127.0.0.1:8765")
     parser.add_argument("--gait", choices=GAITS, default=None,
                         help="the gait of both sim_node and controller_node (default: their parameter files')")
+    parser.add_argument("--actuation-delay-ticks", type=int, choices=(0, 1), default=None,
+                        help="ticks from a state to the tick that applies its command, for both sim_node and "
+                             "controller_node (default: their parameter files', 0)")
     parser.add_argument("--param", action="append", default=[], metavar="NODE.NAME:=VALUE",
                         help="override one node parameter (repeatable), e.g. sim_node.command_timeout_s:=0.02")
     parser.add_argument("--nodes", default=None, help="debugging: start only these nodes, comma-separated")

@@ -1,4 +1,5 @@
-"""``ltl_walk SCENARIO [--json] [--gui]``: closed-loop walking scenarios in PyBullet, no ROS.
+"""``ltl_walk SCENARIO [--json] [--gui] [--actuation-delay-ticks D]``: closed-loop walking scenarios in
+PyBullet, no ROS.
 
 Scenarios: flat10 (paper Fig. 9), stairs4 (Fig. 10), turns30 (30 steps, ±0.3 rad heading
 changes and a level change), env1 (the planner's env1 plan for φ1, ltl_locomotion.walk_env1), and
@@ -11,6 +12,8 @@ min_leg_terrain_distance_m (thighs and shanks, PyBullet; null: none came within 
 query's count and cost, and ``steps``: one qp_controller.step_report.StepReport per touchdown
 (planned vs landed foothold, both feet's edge distances, the swing's minimum clearance, the DCM
 error at touchdown, the closest leg–terrain distance during the step).
+The command computed from tick k's state is applied at tick k + D (D = 0 by default, as sim_node's
+``actuation_delay_ticks``: ltl_locomotion.lockstep), so this loop walks what the graph walks.
 """
 
 import argparse
@@ -22,6 +25,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
+from ltl_locomotion.lockstep import ACTUATION_DELAY_TICKS, ActuationDelayLine
 from ltl_locomotion.scenario import Scenario
 from ltl_planner.tasks import load_tasks
 from ltl_share.paths import config_directory
@@ -124,14 +128,18 @@ def terrain_geometry(terrain: TerrainDescription) -> TerrainGeometry:
 
 def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.6,
                  on_tick: Callable[[object, object], None] | None = None,
-                 config: ControllerConfig | None = None, evidence: bool = True) -> WalkResult:
+                 config: ControllerConfig | None = None, evidence: bool = True,
+                 actuation_delay_ticks: int = ACTUATION_DELAY_TICKS) -> WalkResult:
     """Run ``scenario`` closed loop until the plan ends (+ ``extra_time_s``) or a fall.
 
     ``evidence``: record a StepReport per touchdown and the closest leg–terrain distance (the
-    leg query costs PyBullet time, sim_bridge.leg_clearance)."""
+    leg query costs PyBullet time, sim_bridge.leg_clearance). ``actuation_delay_ticks``: ticks
+    from the state a command answers to the tick that applies it, as sim_node's parameter."""
     robot = load_robot_model()
     if config is None:
         config = scenario.config if scenario.config is not None else ControllerConfig()
+    # The controller compensates the delay the loop applies (qp_controller/delay_compensation.py).
+    config = replace(config, actuation_delay_ticks=actuation_delay_ticks)
     controller = WalkingController(robot, config)
     backend = PyBulletBackend(scenario.terrain, gui=gui)
     plan = scenario.plan
@@ -143,6 +151,7 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
     legs = None
     leg_query_s = 0.0
     last_landed = None
+    delay_line = ActuationDelayLine(actuation_delay_ticks)
     with backend:
         observation = backend.reset(standing_posture(robot, plan))
         controller.reset(plan, observation)
@@ -165,7 +174,7 @@ def run_scenario(scenario: Scenario, gui: bool = False, extra_time_s: float = 0.
                 tick_ms.append(diagnostics.tick_compute_time_s * 1e3)
                 com_errors.append(np.linalg.norm(diagnostics.com_position_error))
             safe_ticks += int(diagnostics.safe_command_active and diagnostics.phase != "stop")
-            observation = backend.step(torques)
+            observation = backend.step(delay_line.apply(torques))
             if legs is not None:
                 query_start = time.perf_counter()
                 legs.update(observation.time_s)
@@ -275,8 +284,12 @@ def main(argv: list[str] | None = None) -> int:
                         help=f"one of {', '.join(SCENARIOS)}, or ENV:TASK such as env3:phi1")
     parser.add_argument("--json", action="store_true", help="print a JSON summary as the last line")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet viewer")
+    parser.add_argument("--actuation-delay-ticks", type=int, choices=(0, 1), default=ACTUATION_DELAY_TICKS,
+                        help=f"ticks from a state to the tick that applies its command (default "
+                             f"{ACTUATION_DELAY_TICKS}, as sim_node)")
     args = parser.parse_args(argv)
-    result = run_scenario(build_scenario(args.scenario), gui=args.gui)
+    result = run_scenario(build_scenario(args.scenario), gui=args.gui,
+                          actuation_delay_ticks=args.actuation_delay_ticks)
     for key, value in asdict(result).items():
         if key != "steps":
             print(f"{key}: {value}")

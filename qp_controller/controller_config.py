@@ -57,6 +57,10 @@ class ControllerConfig:
     safe_kp: float = 150.0
     safe_kd: float = 8.0
     time_step_s: float = 1e-3
+    # Ticks from the state a command answers to the tick that applies it (sim_node's
+    # actuation_delay_ticks): compute solves at the state predicted that far ahead
+    # (qp_controller/delay_compensation.py) [ticks].
+    actuation_delay_ticks: int = 0
     use_angular_momentum: bool = True
     adapt_step_timing: bool = True
     relative_placement: bool = False

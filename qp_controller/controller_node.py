@@ -1,8 +1,8 @@
 """``controller_node``: the QP walking controller of eq. (15) as a ROS node, in lockstep with sim_node.
 
 Per tick k it takes /sim/state (ltl_locomotion_msgs/SimState) stamped k, the one lockstep state
-message, decodes it into an Observation (sim_bridge.observation_messages, the codec sim_node
-encodes with), runs WalkingController.compute, and
+message, as its bytes, decodes them into an Observation (sim_bridge.sim_state_wire, the codec
+sim_node writes with), runs WalkingController.compute, and
 publishes /controller/effort (sensor_msgs/JointState with efforts [N m]; header.stamp = tick k,
 the tick it answers) and /controller/diagnostics (ltl_locomotion_msgs/ControllerDiagnostics).
 The plan comes from /plan/footsteps + /plan/com_trajectory (latched); the controller answers no
@@ -32,7 +32,9 @@ executor's per-message overhead would eat the tick.
 
 import sys
 import threading
-from dataclasses import dataclass
+from array import array
+from collections import deque
+from dataclasses import dataclass, replace
 
 import numpy as np
 import rclpy
@@ -44,6 +46,7 @@ from std_msgs.msg import Header
 from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
+from ltl_locomotion.lockstep import ACTUATION_DELAY_TICKS
 from ltl_locomotion.node_main import run_take_loop_node
 from ltl_locomotion.parameters_node import declare_default
 from ltl_locomotion.take_loop_node import TakeLoop
@@ -68,7 +71,12 @@ from qp_controller.gait.robot_paced import ROBOT_PACED_CONTROLLER_CONFIG, RobotF
 from qp_controller.robot_model import load_robot_model
 from qp_controller.step_report_node import NodeStepEvidence, step_report_message
 from qp_controller.walking_controller import ControllerConfig, WalkingController
-from sim_bridge.observation_messages import observation_from_state, stamp_ns
+from sim_bridge.observation_messages import stamp_message
+from sim_bridge.sim_state_wire import (
+    applied_efforts_of_state_bytes,
+    observation_from_state_bytes,
+    stamp_ns_of_state_bytes,
+)
 
 WAIT_TIMEOUT_S = 0.1
 # A later plan is walked only if its initial contacts are this close to the feet [m].
@@ -94,6 +102,7 @@ class ControllerNodeDefaults:
     environment: str = "env1"
     replan_lead_s: float = 0.15
     gait: str = ROBOT_PACED
+    actuation_delay_ticks: int = ACTUATION_DELAY_TICKS
 
 
 DEFAULTS = ControllerNodeDefaults()
@@ -103,7 +112,8 @@ class ControllerNode(Node):
     """Take loop around a WalkingController."""
 
     def __init__(self, controller_factory):
-        """``controller_factory(gait) -> WalkingController`` (``gait`` one of gait.conversion.GAITS)."""
+        """``controller_factory(gait, actuation_delay_ticks) -> WalkingController`` (``gait`` one of
+        gait.conversion.GAITS)."""
         super().__init__("controller_node")
 
         # Typed and range-checked at start: a bad parameter file stops the node naming file and key.
@@ -116,8 +126,16 @@ class ControllerNode(Node):
         ))
         self._gait = declare_default(self, DEFAULTS, "gait", f"one of {', '.join(GAITS)}, as sim_node's gait",
                                      rule=lambda value: value in GAITS, rule_text=f"in {{{', '.join(GAITS)}}}")
+        delay_ticks = int(declare_default(
+            self, DEFAULTS, "actuation_delay_ticks", "0 or 1, as sim_node's actuation_delay_ticks",
+            rule=lambda value: value in (0, 1), rule_text="in {0, 1}",
+        ))
         self._diagnostics_stride = max(1, int(self.get_parameter("diagnostics_stride").value))
-        self._controller = controller_factory(self._gait)
+        self._controller = controller_factory(self._gait, delay_ticks)
+        self._delay_ticks = delay_ticks
+        # The last few commands sent, by stamp [ns], until the simulator's delay is seen to be this
+        # node's (_check_actuation_delay); then None.
+        self._sent_commands = {}
 
         # Terrain heights let the controller keep feedback-moved footholds on the planned level.
         self._environment = Environment.from_yaml(resolve_environment(str(self.get_parameter("environment").value)))
@@ -133,7 +151,9 @@ class ControllerNode(Node):
         # One StepReport per touchdown: foothold, edge distances, swing clearance, DCM error.
         self._step_report_publisher = publisher(graph.CONTROLLER_STEP_REPORT)
         self._step_evidence = NodeStepEvidence(self._controller.robot, self._environment)
-        self._state_subscription = subscription(graph.SIM_STATE)
+        # Taken as its bytes and decoded by sim_bridge.sim_state_wire: no message object per tick.
+        self._state_subscription = self.create_subscription(graph.SIM_STATE.message_type, graph.SIM_STATE.name, noop,
+                                                            graph.SIM_STATE.qos, raw=True)
         self._footsteps_subscription = subscription(graph.PLAN_FOOTSTEPS)
         self._com_subscription = subscription(graph.PLAN_COM_TRAJECTORY)
         # The simulator judges falls on ground truth; the controller then sends its safe command.
@@ -142,7 +162,9 @@ class ControllerNode(Node):
             self._state_subscription, self._footsteps_subscription, self._com_subscription,
             self._sim_diagnostics_subscription,
         ])
-        self._latest = {}
+        # Every tick's state is answered, in order: with sim_node's actuation delay the state of
+        # tick k + 1 can be taken before tick k is answered (ltl_locomotion.lockstep).
+        self._states = deque()
         self._footsteps_message = None
         self._com_message = None
         self._pending_messages = None
@@ -156,6 +178,7 @@ class ControllerNode(Node):
         self._last_answered_ns = -1
         self._ticks_answered = 0
         self._effort_message = JointState()
+        self._effort_names = None
         self.stop_requested = threading.Event()
 
     def _take(self) -> None:
@@ -171,7 +194,7 @@ class ControllerNode(Node):
                     self._controller.mark_fallen()
                     self.get_logger().error(f"simulator reports a fall ({message.detail}); sending the safe command")
             else:
-                self._latest[subscription] = message
+                self._states.append(message)
 
     def _try_plan(self) -> None:
         footsteps, com = self._footsteps_message, self._com_message
@@ -303,11 +326,13 @@ class ControllerNode(Node):
         self._switches_logged = len(switches)
 
     def _tick_ready(self):
-        """The latest SimState when it is of a tick not answered yet; else None."""
-        state = self._latest.get(self._state_subscription)
-        if state is None or stamp_ns(state.header) <= self._last_answered_ns:
-            return None
-        return state
+        """The oldest SimState taken of a tick not answered yet (tick 0 is republished while the
+        simulator waits for its first command: answered once); else None."""
+        while self._states:
+            state = self._states.popleft()
+            if stamp_ns_of_state_bytes(state) > self._last_answered_ns:
+                return state
+        return None
 
     def _start_mismatch_m(self, plan) -> float:
         """Horizontal distance from the plan's initial contacts to where the feet last touched down [m]."""
@@ -320,9 +345,10 @@ class ControllerNode(Node):
         planned = sorted((np.asarray(f.position_in_world[:2]) for f in plan.footsteps[:2]), key=lambda p: (p[0], p[1]))
         return float(max(np.linalg.norm(a - b) for a, b in zip(landed, planned)))
 
-    def _answer(self, state) -> None:
-        observation = observation_from_state(state)
-        header = state.header
+    def _answer(self, state: bytes) -> None:
+        observation = observation_from_state_bytes(state)
+        tick_ns = stamp_ns_of_state_bytes(state)
+        header = Header(stamp=stamp_message(tick_ns), frame_id=graph.WORLD_FRAME_ID)
         if self._pending_messages is not None:
             self._take_plan(observation)
         if not self._has_plan:
@@ -330,25 +356,56 @@ class ControllerNode(Node):
         torques, diagnostics = self._controller.compute(observation)
         if len(self._controller.switches) > self._switches_logged:
             self._log_switches()
-        if self._ticks_answered % BOUNDARY_PERIOD_TICKS == 0:
-            self._publish_step_boundary(observation, header)
         effort = self._effort_message
         effort.header = header
-        effort.name = list(torques)
-        effort.effort = [float(torques[name]) for name in effort.name]
+        names = list(torques)
+        if names != self._effort_names:
+            effort.name = self._effort_names = names
+        # array('d') is what the message stores: assigning one skips rclpy's per-element checks.
+        effort.effort = array("d", [float(torques[name]) for name in names])
         self._effort_publisher.publish(effort)
+        if self._sent_commands is not None:
+            self._check_actuation_delay(state, tick_ns, dict(zip(names, effort.effort)))
+        # After the effort, as the rest: the simulator steps while this runs.
+        if self._ticks_answered % BOUNDARY_PERIOD_TICKS == 0:
+            self._publish_step_boundary(observation, header)
         # After the effort: a touchdown's evidence (~1-2 ms) must not delay the simulator's tick.
         for report in self._step_evidence.after_tick(self._controller, observation, diagnostics):
             self._step_report_publisher.publish(step_report_message(report))
-        self._last_answered_ns = stamp_ns(header)
+        self._last_answered_ns = tick_ns
         self._ticks_answered += 1
         if self._ticks_answered % self._diagnostics_stride == 0:
             self._diagnostics_publisher.publish(_diagnostics_message(diagnostics, header))
 
+    def _check_actuation_delay(self, state: bytes, tick_ns: int, command: dict) -> None:
+        """Say once if sim_node applies the commands with another delay than this node compensates.
+
+        The state of tick t carries the torques applied on step t - 1: the command of tick
+        t - 1 - d for sim_node's delay d. Decided on the first tick where the two delays' commands differ.
+        """
+        sent = self._sent_commands
+        sent[tick_ns] = command
+        for old_ns in [stamp for stamp in sent if stamp < tick_ns - 3_000_000]:
+            del sent[old_ns]
+        tick_s = 1_000_000
+        expected = sent.get(tick_ns - (1 + self._delay_ticks) * tick_s)
+        other = sent.get(tick_ns - (2 - self._delay_ticks) * tick_s)
+        if expected is None or other is None or expected == other:
+            return
+        applied = applied_efforts_of_state_bytes(state)
+        if applied == other:
+            self.get_logger().error(
+                f"sim_node applies each command {1 - self._delay_ticks} tick(s) after the state it answers, but this "
+                f"node's actuation_delay_ticks is {self._delay_ticks}, so it compensates the wrong delay; fix: give "
+                "both nodes the same actuation_delay_ticks (ltl_launch --actuation-delay-ticks sets both)"
+            )
+        self._sent_commands = None
+
     def run(self) -> None:
         """Answer ticks until stopped."""
         while not self.stop_requested.is_set() and rclpy.ok():
-            self._take_loop.wait(WAIT_TIMEOUT_S)
+            if not self._states:
+                self._take_loop.wait(WAIT_TIMEOUT_S)
             self._take()
             state = self._tick_ready()
             if state is not None:
@@ -402,12 +459,13 @@ def _diagnostics_message(diagnostics, header) -> ControllerDiagnostics:
     )
 
 
-def build_walking_controller(gait: str = "as_planned"):
+def build_walking_controller(gait: str = "as_planned", actuation_delay_ticks: int = ACTUATION_DELAY_TICKS):
     """The WalkingController of qp_controller on the project's URDF, configured for ``gait``
-    (robot_paced: qp_controller.gait.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG, as ltl_walk env1)."""
+    (robot_paced: qp_controller.gait.robot_paced.ROBOT_PACED_CONTROLLER_CONFIG, as ltl_walk env1),
+    compensating sim_node's ``actuation_delay_ticks`` (qp_controller/delay_compensation.py)."""
 
     config = ROBOT_PACED_CONTROLLER_CONFIG if gait == ROBOT_PACED else ControllerConfig()
-    return WalkingController(load_robot_model(), config)
+    return WalkingController(load_robot_model(), replace(config, actuation_delay_ticks=actuation_delay_ticks))
 
 
 def main(args=None) -> int:

@@ -32,6 +32,7 @@ import pinocchio as pin
 from qp_controller import diagnostics as diag
 from qp_controller.build import build_qp
 from qp_controller.controller_config import ControllerConfig
+from qp_controller.delay_compensation import predicted_state
 from qp_controller.diagnostics import ControllerDiagnostics
 from qp_controller.exceptions import PlanError, StateError
 from qp_controller.foot_placement import GuardedFoothold
@@ -84,6 +85,8 @@ class WalkingController:
         self._safe_count = 0
         self._safe_posture: np.ndarray | None = None
         self._previous_torques = np.zeros(robot.n_actuated)
+        # The QP's generalised accelerations of the last solved tick (delay compensation); None: none.
+        self._previous_accelerations: np.ndarray | None = None
         self._steps_completed = 0
         self._touchdowns: list[np.ndarray] = []
 
@@ -134,6 +137,7 @@ class WalkingController:
         self._safe_posture = None
         self._solver.reset()
         self._previous_torques = np.zeros(self.robot.n_actuated)
+        self._previous_accelerations = None
         self._steps_completed = 0
         self._touchdowns = []
         self._touchdown_records: list[TouchdownRecord] = []
@@ -295,13 +299,18 @@ class WalkingController:
             state = state_from_observation(self.robot, observation)
         except StateError:
             return self._safe(observation, start, "not_finite")
+        delay_ticks = self.config.actuation_delay_ticks
+        # The time and state the command acts at: the measured ones with no actuation delay.
+        acting_time_s = observation.time_s + delay_ticks * self.config.time_step_s
+        state = predicted_state(self.robot.model, state, self._previous_accelerations, self.config.time_step_s,
+                                delay_ticks)
         terms = compute_model_terms(self.robot, self._data, state)
-        t = observation.time_s - self._plan_start_s
+        t = acting_time_s - self._plan_start_s
         if self._switch_time_s is not None and self._clock.lift_off_due(self._walked.footsteps, t):
             # The switch touchdown's double support ends: the new plan lifts the other foot off.
-            self._switch(self._switch_time_s, observation.time_s)
+            self._switch(self._switch_time_s, acting_time_s)
             self._switch_time_s = None
-            t = observation.time_s - self._plan_start_s
+            t = acting_time_s - self._plan_start_s
         momentum = pin.computeCentroidalMomentum(self.robot.model, self._momentum_data, state.q, state.v)
         self._lip = measure_lip_state(terms.com_in_world, terms.com_velocity_in_world, np.array(momentum.angular),
                                       self.robot.total_mass_kg, float(self._stance_position[2]),
@@ -321,6 +330,7 @@ class WalkingController:
         if not solution.found:
             return self._safe(observation, start, solution.status, solution.solve_time_s, solution.iterations, errors)
         self._safe_posture = None
+        self._previous_accelerations = solution.x[problem.layout.accelerations].copy()
         tau = solution.x[problem.layout.torques]
         self._previous_torques = tau.copy()
         torques = {name: float(value) for name, value in zip(self.robot.joint_names, tau)}
@@ -393,6 +403,7 @@ class WalkingController:
 
     def _safe(self, observation, start, status, solve_time=0.0, iterations=0, errors=None):
         torques = self.safe_command(observation)
+        self._previous_accelerations = None
         if self._clock.phase != diag.PHASE_STOP:
             self._safe_count += 1
         self._previous_torques = np.array([torques[n] for n in self.robot.joint_names])

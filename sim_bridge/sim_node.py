@@ -7,10 +7,11 @@ controller_node converts the plan with: set the same gait on both), and from the
 torques move it.
 
 Every tick k (stamp k * 1 ms of simulation time) it publishes /sim/state
-(ltl_locomotion_msgs/SimState: joint positions, velocities and the efforts applied on the tick
-that led here, the base pose in ``world`` and twist in ``base``, the ground-truth CoM and the
-feet's contact forces in ``world``), the one message the controller waits for; every
-``state_topics_period_ticks`` ticks the same values in standard types, /joint_states
+(ltl_locomotion_msgs/SimState, written as its CDR bytes by sim_bridge.sim_state_wire: joint
+positions, velocities and the efforts applied on the tick that led here, the base pose in
+``world`` and twist in ``base``, the ground-truth CoM and the feet's contact forces in
+``world``), the one message the controller waits for; every ``state_topics_period_ticks``
+ticks the same values in standard types, /joint_states
 (sensor_msgs/JointState), /sim/odom (nav_msgs/Odometry, REP 105), /sim/com
 (geometry_msgs/PointStamped) and /sim/contacts/{left,right}_foot (geometry_msgs/WrenchStamped,
 zero without contact); and /clock (rosgraph_msgs/Clock) every ``clock_period_ticks`` ticks, so
@@ -19,7 +20,9 @@ sim_bridge.observation_messages (the codec controller_node decodes with). Then i
 /controller/effort stamped with tick k and steps. Topic names, types and QoS:
 ltl_locomotion.graph_contract. See ltl_locomotion.lockstep for the timeout rule;
 /sim/diagnostics reports ticks, misses, the real-time factor and falls every
-``diagnostics_period_ticks`` and at once on a fall.
+``diagnostics_period_ticks`` and at once on a fall. With ``actuation_delay_ticks`` = 1 (0 by
+default) tick k is stepped with the command stamped k - 1, so the physics step of tick k runs while
+the controller computes the command of tick k (ltl_locomotion.lockstep).
 
 The loop is a WaitSet + take loop (ltl_locomotion.take_loop_node), not an executor: this node has
 no callbacks to run besides the command it waits for, and the executor's overhead per message is
@@ -38,7 +41,15 @@ from std_msgs.msg import Header
 from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
-from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor, RealTimePacer
+from ltl_locomotion.lockstep import (
+    ACTUATION_DELAY_TICKS,
+    CommandQueue,
+    ControllerSilentError,
+    Lockstep,
+    LockstepConfig,
+    RealTimeFactor,
+    RealTimePacer,
+)
 from ltl_locomotion.node_main import run_take_loop_node
 from ltl_locomotion.parameters_node import declare_default
 from ltl_locomotion.take_loop_node import TakeLoop
@@ -52,8 +63,9 @@ from sim_bridge.exceptions import SimBridgeError
 from sim_bridge.fall_detection import detect_fall
 from sim_bridge.leg_clearance import monitor_for
 from sim_bridge.leg_clearance_message import leg_clearance_fields
-from sim_bridge.observation_messages import ObservationEncoder, stamp_message
+from sim_bridge.observation_messages import ObservationEncoder, stamp_message, stamp_ns
 from sim_bridge.pybullet_backend import PyBulletBackend
+from sim_bridge.sim_state_wire import SimStateWriter
 from sim_bridge.terrain import terrain_from_environment
 
 EXIT_CONTROLLER_SILENT = 3
@@ -74,6 +86,7 @@ class SimNodeDefaults:
     clock_period_ticks: int = 10
     gait: str = ROBOT_PACED
     max_ticks: int = 0
+    actuation_delay_ticks: int = ACTUATION_DELAY_TICKS
 
 
 DEFAULTS = SimNodeDefaults()
@@ -107,6 +120,8 @@ class SimNode(Node):
                         rule=lambda value: value >= 1, rule_text=">= 1")
         declare_default(self, DEFAULTS, "clock_period_ticks", "a number of ticks >= 1 such as 10",
                         rule=lambda value: value >= 1, rule_text=">= 1")
+        declare_default(self, DEFAULTS, "actuation_delay_ticks", "0 (at once) or 1 (one tick later)",
+                        rule=lambda value: value in (0, 1), rule_text="in {0, 1}")
         parameter = lambda name: self.get_parameter(name).value  # noqa: E731
         self._startup_timeout_s = float(parameter("startup_timeout_s"))
         self._diagnostics_period = max(1, int(parameter("diagnostics_period_ticks")))
@@ -125,6 +140,7 @@ class SimNode(Node):
                 time_step_ns=int(round(self._time_step_s * 1e9)),
                 command_timeout_s=float(parameter("command_timeout_s")),
                 max_consecutive_missed_commands=int(parameter("max_consecutive_missed_commands")),
+                actuation_delay_ticks=int(parameter("actuation_delay_ticks")),
             )
         )
         self._real_time_factor = RealTimeFactor(self._time_step_s)
@@ -144,9 +160,11 @@ class SimNode(Node):
         self._com_subscription = subscription(graph.PLAN_COM_TRAJECTORY)
         self._plan_loop = TakeLoop(self, [self._footsteps_subscription, self._com_subscription])
         self._torques_nm = {}
+        self._commands = CommandQueue()
         self._fell = False
         self._fall_detail = ""
         self._encoder = ObservationEncoder()
+        self._state_wire = SimStateWriter()
         # Replaced by main() with the Event its SIGINT/SIGTERM handlers set.
         self.stop_requested = threading.Event()
 
@@ -155,30 +173,33 @@ class SimNode(Node):
         self.stop_requested.set()
 
     def _publish_state(self, observation) -> None:
-        # The lockstep state first: the controller waits for it; the rest is for other readers.
-        state = self._encoder.encode_state(observation, self._lockstep.stamp_ns(), self._torques_nm)
-        self._state_publisher.publish(state)
+        # The lockstep state first, as its bytes (sim_bridge.sim_state_wire): the controller waits
+        # for it; the rest is for other readers.
+        stamp_ns = self._lockstep.stamp_ns()
+        self._state_publisher.publish(self._state_wire.write(observation, stamp_ns, self._torques_nm))
         tick = self._lockstep.tick
         if tick % self._state_topics_period == 0:
-            messages = self._encoder.standard_messages(state)
+            messages = self._encoder.standard_messages(self._encoder.encode_state(observation, stamp_ns,
+                                                                                  self._torques_nm))
             self._joint_publisher.publish(messages.joint_state)
             self._odom_publisher.publish(messages.odometry)
             for foot, message in messages.contacts.items():
                 self._contact_publishers[foot].publish(message)
             self._com_publisher.publish(messages.com)
         if tick % self._clock_period == 0:
-            self._clock_publisher.publish(Clock(clock=state.header.stamp))
+            self._clock_publisher.publish(Clock(clock=stamp_message(stamp_ns)))
 
     def _wait_for_command(self, timeout_s: float) -> bool:
-        """Take commands until the one for the current tick arrives or ``timeout_s`` passes."""
+        """Take commands until the one the current tick applies has come or ``timeout_s`` passes."""
         deadline = time.perf_counter() + timeout_s
+        wanted_ns = self._lockstep.stamp_ns(self._lockstep.command_tick())
         while not self.stop_requested.is_set():
             for _, command in self._take_loop.take_all():
-                stamp_ns = command.header.stamp.sec * 1_000_000_000 + command.header.stamp.nanosec
-                if self._lockstep.answers_current_tick(stamp_ns):
-                    self._torques_nm = dict(zip(command.name, command.effort))
-                    return True
-                # Older stamps answer ticks already held: they are late, not lost; drop them.
+                self._commands.add(stamp_ns(command.header), command)
+            command = self._commands.take(wanted_ns)
+            if command is not None:
+                self._torques_nm = dict(zip(command.name, command.effort))
+                return True
             remaining_s = deadline - time.perf_counter()
             if remaining_s <= 0.0:
                 return False
@@ -262,6 +283,8 @@ class SimNode(Node):
                     time.sleep(pacer.wait_s(self._lockstep.tick, time.perf_counter()))
                 observation = self._backend.step(self._torques_nm)
                 self._lockstep.advance()
+                # The state first: the leg query and the fall check run while the controller computes.
+                self._publish_state(observation)
                 if self._leg_clearance is not None:
                     self._leg_clearance.update(observation.time_s)
                 if not self._fell:
@@ -270,7 +293,6 @@ class SimNode(Node):
                         self._fell, self._fall_detail = True, verdict.detail
                         self.get_logger().error(f"robot fell at tick {self._lockstep.tick}: {verdict.detail}")
                         self._publish_diagnostics()
-                self._publish_state(observation)
                 if self._lockstep.tick % self._diagnostics_period == 0:
                     self._real_time_factor.update(self._lockstep.tick)
                     self._publish_diagnostics()

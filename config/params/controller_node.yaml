@@ -13,3 +13,7 @@ controller_node:
     # steps, as ltl_walk env1). Must equal sim_node's gait (ltl_launch --gait sets both). A mid-walk
     # replacement is always as planned.
     gait: robot_paced
+    # Ticks from the state a command answers to the tick that applies it: must equal sim_node's
+    # actuation_delay_ticks (ltl_launch --actuation-delay-ticks sets both); with 1 the controller
+    # solves at the state predicted one tick ahead (qp_controller/delay_compensation.py) [ticks].
+    actuation_delay_ticks: 0

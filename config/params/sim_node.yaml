@@ -27,5 +27,11 @@ sim_node:
     # steps, as ltl_walk env1). Must equal controller_node's gait (ltl_launch --gait sets both). A
     # mid-walk replacement is always as planned.
     gait: robot_paced
+    # Ticks from the state a command answers to the tick that applies it (ltl_locomotion/lockstep.py):
+    # 0 applies each command on the tick it answers (the two processes take turns); 1, as on a real
+    # robot's bus, lets the physics step of tick k run while the controller computes tick k's
+    # command, but the controller is tuned without a delay: with 1, stairs4 falls and env1's legs
+    # come closer to the terrain (docs/graph.md). ltl_walk --actuation-delay-ticks is the same [ticks].
+    actuation_delay_ticks: 0
     # Stop stepping after this many ticks (a bound on simulated time, 1 ms each); 0: no bound [-].
     max_ticks: 0

@@ -99,13 +99,16 @@ def test_the_bag_decodes_and_has_every_topic_with_its_schema(recorded_run):
 def test_every_command_answers_a_published_tick_in_lockstep(recorded_run):
     _code, _text, bag = recorded_run
     state_stamps, effort_stamps, diagnostics = [], [], []
+    applied, commanded = {}, {}
     standard_stamps = {topic: set() for topic in STANDARD_STATE_TOPICS}
     for item in _messages(bag):
         topic, message = item.channel.topic, item.ros_msg
         if topic == "/sim/state":
             state_stamps.append(message.header.stamp.sec * 10**9 + message.header.stamp.nanosec)
+            applied[state_stamps[-1]] = dict(zip(message.joint_names, message.joint_efforts_nm))
         elif topic == "/controller/effort":
             effort_stamps.append(message.header.stamp.sec * 10**9 + message.header.stamp.nanosec)
+            commanded[effort_stamps[-1]] = dict(zip(message.name, message.effort))
         elif topic == "/sim/diagnostics":
             diagnostics.append(message)
         elif topic in standard_stamps:
@@ -124,6 +127,9 @@ def test_every_command_answers_a_published_tick_in_lockstep(recorded_run):
     # Every stepped tick had its command, or was held and counted as a miss.
     missed = max(message.missed_commands for message in diagnostics)
     assert len(effort_stamps) + missed >= len(ticks) - 1
+    # sim_node's default actuation_delay_ticks (0): tick t's state carries tick t - 1's command.
+    held = [t for t in range(1, len(ticks)) if applied[ticks[t]] != commanded.get(ticks[t - 1])]
+    assert len(held) <= missed, held[:5]
 
 
 def test_ltl_report_summarises_the_bag_without_a_graph(recorded_run, tmp_path):

@@ -41,6 +41,21 @@ def test_a_param_after_gait_overrides_one_node():
     assert "gait:='as_planned'" in _node_argv(argv, "controller_node")
 
 
+def test_actuation_delay_sets_the_delay_of_the_simulator_and_the_controller():
+    for node_name in ("sim_node", "controller_node"):
+        assert "actuation_delay_ticks:=1" in _node_argv(["--actuation-delay-ticks", "1"], node_name), node_name
+        assert not any(argument.startswith("actuation_delay_ticks:=") for argument in _node_argv([], node_name))
+    assert not any(argument.startswith("actuation_delay_ticks:=")
+                   for argument in _node_argv(["--actuation-delay-ticks", "1"], "task_monitor"))
+
+
+def test_an_actuation_delay_of_two_ticks_is_refused(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        parse_arguments(["--env", "test_small", "--actuation-delay-ticks", "2"])
+    assert exit_info.value.code == 2
+    assert "argument --actuation-delay-ticks: invalid choice: 2 (choose from 0, 1)" in capsys.readouterr().err
+
+
 def test_an_unknown_gait_is_refused_naming_the_allowed_ones(capsys):
     with pytest.raises(SystemExit) as exit_info:
         parse_arguments(["--env", "test_small", "--gait", "walking"])

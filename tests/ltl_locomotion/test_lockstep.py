@@ -2,7 +2,17 @@
 
 import pytest
 
-from ltl_locomotion.lockstep import ControllerSilentError, Lockstep, LockstepConfig, RealTimeFactor, RealTimePacer
+from ltl_locomotion.lockstep import (
+    ACTUATION_DELAY_TICKS,
+    ActuationDelayLine,
+    CommandQueue,
+    ControllerSilentError,
+    Lockstep,
+    LockstepConfig,
+    LockstepConfigError,
+    RealTimeFactor,
+    RealTimePacer,
+)
 
 
 def test_only_the_command_stamped_with_the_current_tick_answers_it():
@@ -12,6 +22,49 @@ def test_only_the_command_stamped_with_the_current_tick_answers_it():
     assert lockstep.stamp_ns() == 2_000_000
     assert lockstep.answers_current_tick(2_000_000)
     assert not lockstep.answers_current_tick(1_000_000)
+
+
+def test_with_a_one_tick_delay_tick_k_applies_the_command_of_tick_k_minus_1_and_the_first_two_that_of_tick_0():
+    lockstep = Lockstep(LockstepConfig(time_step_ns=1_000_000, actuation_delay_ticks=1))
+    wanted = []
+    for _ in range(4):
+        wanted.append(lockstep.command_tick())
+        lockstep.advance()
+    assert wanted == [0, 0, 1, 2]
+    assert lockstep.tick == 4
+    assert lockstep.answers_current_tick(3_000_000)
+    assert not lockstep.answers_current_tick(4_000_000)
+
+
+def test_a_negative_delay_is_refused_naming_the_setting_and_the_fix():
+    with pytest.raises(LockstepConfigError, match=r"actuation_delay_ticks = -1: a command cannot act before the "
+                                                  r"state it answers; fix: give 0 .*the default.* or 1") as caught:
+        LockstepConfig(actuation_delay_ticks=-1)
+    assert caught.value.value == -1
+    assert LockstepConfig().actuation_delay_ticks == ACTUATION_DELAY_TICKS
+
+
+def test_the_command_queue_keeps_early_commands_and_drops_late_ones():
+    queue = CommandQueue()
+    for stamp_ns in (1, 2, 3):
+        queue.add(stamp_ns, f"u{stamp_ns}")
+    assert queue.take(2) == "u2"
+    assert len(queue) == 2  # u2 stays (ticks 0..d apply tick 0's), u1 answered a held tick: dropped
+    assert queue.take(2) == "u2"
+    assert queue.take(4) is None
+    assert len(queue) == 0
+
+
+def test_the_in_process_delay_line_applies_what_sim_node_applies():
+    lockstep = Lockstep(LockstepConfig(actuation_delay_ticks=1))
+    line = ActuationDelayLine(1)
+    applied = []
+    for tick in range(5):
+        applied.append(line.apply(f"u{tick}"))
+        assert applied[-1] == f"u{lockstep.command_tick()}"
+        lockstep.advance()
+    assert applied == ["u0", "u0", "u1", "u2", "u3"]
+    assert [ActuationDelayLine(0).apply(command) for command in ("a", "b")] == ["a", "b"]
 
 
 def test_misses_are_counted_and_reset_by_a_command():
