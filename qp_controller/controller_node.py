@@ -79,6 +79,8 @@ from sim_bridge.sim_state_wire import (
 )
 
 WAIT_TIMEOUT_S = 0.1
+# One lockstep tick of simulation time, as sim_node stamps its states (1 kHz) [ns].
+LOCKSTEP_TICK_NS = 1_000_000
 # A later plan is walked only if its initial contacts are this close to the feet [m].
 PLAN_START_TOLERANCE_M = 0.15
 # A plan starts at a published step boundary when its p_0 foot is this close to the boundary's
@@ -385,11 +387,10 @@ class ControllerNode(Node):
         """
         sent = self._sent_commands
         sent[tick_ns] = command
-        for old_ns in [stamp for stamp in sent if stamp < tick_ns - 3_000_000]:
+        for old_ns in [stamp for stamp in sent if stamp < tick_ns - 3 * LOCKSTEP_TICK_NS]:
             del sent[old_ns]
-        tick_s = 1_000_000
-        expected = sent.get(tick_ns - (1 + self._delay_ticks) * tick_s)
-        other = sent.get(tick_ns - (2 - self._delay_ticks) * tick_s)
+        expected = sent.get(tick_ns - (1 + self._delay_ticks) * LOCKSTEP_TICK_NS)
+        other = sent.get(tick_ns - (2 - self._delay_ticks) * LOCKSTEP_TICK_NS)
         if expected is None or other is None or expected == other:
             return
         applied = applied_efforts_of_state_bytes(state)
