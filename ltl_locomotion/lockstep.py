@@ -105,9 +105,9 @@ class Lockstep:
         """The tick whose command the current tick applies: ``tick - actuation_delay_ticks``, at least 0."""
         return max(self.tick - self.config.actuation_delay_ticks, 0)
 
-    def answers_current_tick(self, command_stamp_ns: int) -> bool:
-        """Whether a command stamped ``command_stamp_ns`` is the one the current tick waits for."""
-        return command_stamp_ns == self.stamp_ns(self.command_tick())
+    def command_stamp_ns(self) -> int:
+        """The stamp of the command the current tick waits for and applies [ns]."""
+        return self.stamp_ns(self.command_tick())
 
     def command_received(self) -> None:
         """The current tick got its command."""

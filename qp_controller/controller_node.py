@@ -46,7 +46,7 @@ from std_msgs.msg import Header
 from ltl_locomotion import graph_contract as graph
 from ltl_locomotion.config_paths import resolve_environment
 from ltl_locomotion.exceptions import LtlLocomotionError
-from ltl_locomotion.lockstep import ACTUATION_DELAY_TICKS
+from ltl_locomotion.lockstep import ACTUATION_DELAY_TICKS, LockstepConfig
 from ltl_locomotion.node_main import run_take_loop_node
 from ltl_locomotion.parameters_node import declare_default
 from ltl_locomotion.take_loop_node import TakeLoop
@@ -79,8 +79,8 @@ from sim_bridge.sim_state_wire import (
 )
 
 WAIT_TIMEOUT_S = 0.1
-# One lockstep tick of simulation time, as sim_node stamps its states (1 kHz) [ns].
-LOCKSTEP_TICK_NS = 1_000_000
+# One lockstep tick of simulation time, as sim_node stamps its states [ns].
+LOCKSTEP_TICK_NS = LockstepConfig().time_step_ns
 # A later plan is walked only if its initial contacts are this close to the feet [m].
 PLAN_START_TOLERANCE_M = 0.15
 # A plan starts at a published step boundary when its p_0 foot is this close to the boundary's

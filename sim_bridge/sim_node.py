@@ -192,7 +192,7 @@ class SimNode(Node):
     def _wait_for_command(self, timeout_s: float) -> bool:
         """Take commands until the one the current tick applies has come or ``timeout_s`` passes."""
         deadline = time.perf_counter() + timeout_s
-        wanted_ns = self._lockstep.stamp_ns(self._lockstep.command_tick())
+        wanted_ns = self._lockstep.command_stamp_ns()
         while not self.stop_requested.is_set():
             for _, command in self._take_loop.take_all():
                 self._commands.add(stamp_ns(command.header), command)

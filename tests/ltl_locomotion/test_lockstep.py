@@ -20,8 +20,8 @@ def test_only_the_command_stamped_with_the_current_tick_answers_it():
     lockstep.advance()
     lockstep.advance()
     assert lockstep.stamp_ns() == 2_000_000
-    assert lockstep.answers_current_tick(2_000_000)
-    assert not lockstep.answers_current_tick(1_000_000)
+    assert lockstep.command_stamp_ns() == 2_000_000
+    assert lockstep.command_stamp_ns() != 1_000_000
 
 
 def test_with_a_one_tick_delay_tick_k_applies_the_command_of_tick_k_minus_1_and_the_first_two_that_of_tick_0():
@@ -32,8 +32,8 @@ def test_with_a_one_tick_delay_tick_k_applies_the_command_of_tick_k_minus_1_and_
         lockstep.advance()
     assert wanted == [0, 0, 1, 2]
     assert lockstep.tick == 4
-    assert lockstep.answers_current_tick(3_000_000)
-    assert not lockstep.answers_current_tick(4_000_000)
+    assert lockstep.command_stamp_ns() == 3_000_000
+    assert lockstep.command_stamp_ns() != 4_000_000
 
 
 def test_a_negative_delay_is_refused_naming_the_setting_and_the_fix():
